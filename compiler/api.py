@@ -1,0 +1,126 @@
+"""The typed API behind the CLI: load, check, compile, format, decompile.
+
+Every function returns a result holding diagnostics; none raises for bad
+user input.  The CLI (``cli.py``) only maps results to output and exit codes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import ir
+from .diagnostics import E_MAIN, E_NESTING, W_EMPTY_LIBRARY, DiagnosticSink
+from .frontends.loader import load_program, program_from_text
+from .typecheck import Scope, check_program, suggest
+
+
+@dataclass
+class Result:
+    """Diagnostics of a run, plus what it produced."""
+
+    sink: DiagnosticSink = field(default_factory=DiagnosticSink)
+    program: ir.Program | None = None
+    scope: Scope | None = None
+
+    @property
+    def ok(self) -> bool:
+        """True when no error was reported."""
+        return not self.sink.has_errors
+
+    def render(self) -> str:
+        """The diagnostics as text (empty when there are none)."""
+        return self.sink.render()
+
+
+@dataclass
+class CompileResult(Result):
+    """A compilation: the XML text when it succeeded."""
+
+    xml: str | None = None
+    main: str | None = None
+
+
+def check_path(path: Path) -> Result:
+    """Parse and check a file and its imports."""
+    result = Result()
+    try:
+        result.program = load_program(path, result.sink)
+        if result.program is not None:
+            result.scope = check_program(result.program, result.sink)
+    except RecursionError:
+        result.sink.add(E_NESTING, "the input is nested too deeply", ir.Origin(str(path)))
+    return result
+
+
+def check_text(text: str, shown: str = "<input>", base_dir: Path | None = None) -> Result:
+    """Parse and check source text (imports resolve from ``base_dir``)."""
+    result = Result()
+    try:
+        result.program = program_from_text(text, shown, result.sink, base_dir)
+        if result.program is not None:
+            result.scope = check_program(result.program, result.sink)
+    except RecursionError:
+        result.sink.add(E_NESTING, "the input is nested too deeply", ir.Origin(shown))
+    return result
+
+
+def choose_main(program: ir.Program, scope: Scope, main: str | None, sink: DiagnosticSink) -> str | None:
+    """The tree to execute: ``--main``, else the root file's only task (None for a library)."""
+    root_defs = [d for d in program.root_module.decls if isinstance(d, ir.Primitive | ir.Skill)]
+    if main is not None:
+        if main in scope.definitions:
+            return main
+        names = [d.name for d in scope.definitions.values()]
+        sink.add(
+            E_MAIN,
+            f"there is no task or skill `{main}`",
+            ir.Origin(program.root),
+            hint=suggest(main, names),
+        )
+        return None
+    tasks = [d for d in root_defs if isinstance(d, ir.Skill) and d.is_task]
+    if len(tasks) == 1:
+        return tasks[0].name
+    if len(tasks) > 1:
+        sink.add(
+            E_MAIN,
+            f"{len(tasks)} tasks are defined ({', '.join(t.name for t in tasks)}): choose one",
+            tasks[1].origin,
+            hint=f"pass `--main {tasks[0].name}`",
+        )
+        return None
+    if not root_defs:
+        sink.add(W_EMPTY_LIBRARY, "the file defines no skill, primitive or task", ir.Origin(program.root))
+    return None
+
+
+def compile_program(result: CompileResult, main: str | None) -> CompileResult:
+    """Lower a checked program to XML inside ``result``."""
+    from .backends.btcpp_xml import emit_xml
+
+    if result.program is None or result.scope is None or not result.ok:
+        return result
+    chosen = choose_main(result.program, result.scope, main, result.sink)
+    if not result.ok:
+        return result
+    try:
+        result.xml = emit_xml(result.program, result.scope, chosen).decode("utf-8")
+    except RecursionError:
+        result.sink.add(E_NESTING, "the program is nested too deeply", ir.Origin(result.program.root))
+    result.main = chosen
+    return result
+
+
+def compile_path(path: Path, main: str | None = None) -> CompileResult:
+    """Compile a `.skill` file to BehaviorTree.CPP v4 XML text."""
+    checked = check_path(path)
+    result = CompileResult(sink=checked.sink, program=checked.program, scope=checked.scope)
+    return compile_program(result, main)
+
+
+def compile_text(text: str, main: str | None = None, shown: str = "<input>", base_dir: Path | None = None) -> CompileResult:
+    """Compile source text to XML text."""
+    checked = check_text(text, shown, base_dir)
+    result = CompileResult(sink=checked.sink, program=checked.program, scope=checked.scope)
+    return compile_program(result, main)

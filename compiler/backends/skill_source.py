@@ -1,0 +1,358 @@
+"""Back end: IR → canonical `.skill` source (the pretty-printer behind `skillc fmt`).
+
+The canonical form: four-space indentation, one statement a line, minimal
+parentheses in conditions, one blank line around definitions.  Printing is
+idempotent, and formatting then compiling gives byte-identical XML.
+
+Comments are not part of the IR; when formatting a parsed file the caller
+passes the comments lark saw, and they are put back before the declaration
+or statement that followed them (or at the end of the line they ended).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+from .. import ir
+
+INDENT = "    "
+ONE_LINE_LIMIT = 100
+
+
+@dataclass(frozen=True, slots=True)
+class Comment:
+    """A `#` comment of the formatted file, with its position."""
+
+    line: int
+    col: int
+    text: str
+
+
+def format_value(value: ir.Value) -> str:
+    """A value as source text."""
+    if isinstance(value, ir.Name):
+        return value.id
+    return format_literal(value.value)
+
+
+_ESCAPES = {"\\": "\\\\", '"': '\\"', "\n": "\\n", "\t": "\\t"}
+
+
+def format_literal(value: bool | int | float | str) -> str:
+    """A literal as source text that parses back to the same value."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return repr(value)
+    return '"' + re.sub(r'[\\"\n\t]', lambda m: _ESCAPES[m.group()], value) + '"'
+
+
+def format_call(call: ir.Call) -> str:
+    """``name(a, b, key=c)``."""
+    args = ", ".join(
+        (f"{a.keyword}={format_value(a.value)}" if a.keyword else format_value(a.value))
+        for a in call.args
+    )
+    return f"{call.name}({args})"
+
+
+_PRECEDENCE = {ir.Or: 1, ir.And: 2, ir.Not: 3}
+
+
+def format_cond(cond: ir.Cond, parent: int = 0) -> str:
+    """A condition with the fewest parentheses (``not`` > ``and`` > ``or``)."""
+    if isinstance(cond, ir.Call):
+        return format_call(cond)
+    if isinstance(cond, ir.Const):
+        return "true" if cond.value else "false"
+    level = _PRECEDENCE[type(cond)]
+    if isinstance(cond, ir.Not):
+        text = "not " + format_cond(cond.operand, level)
+    else:
+        word = " or " if isinstance(cond, ir.Or) else " and "
+        # An operand of the same operator is parenthesised so the tree shape survives a round trip.
+        text = word.join(format_cond(op, level + 1 if type(op) is type(cond) else level) for op in cond.operands)
+    return f"({text})" if level < parent or (level == parent and not isinstance(cond, ir.Not)) else text
+
+
+def format_params(params: tuple[ir.Param, ...]) -> str:
+    """``a: T, b: U = default``."""
+    return ", ".join(
+        f"{p.name}: {p.type.name}" + (f" = {format_value(p.default)}" if p.default is not None else "")
+        for p in params
+    )
+
+
+class _Printer:
+    def __init__(self, comments: Iterable[Comment]) -> None:
+        self.lines: list[str] = []
+        self.comments = sorted(comments, key=lambda c: (c.line, c.col))
+        self.next_comment = 0
+
+    # ---- comments
+    def _pending(self) -> Comment | None:
+        if self.next_comment < len(self.comments):
+            return self.comments[self.next_comment]
+        return None
+
+    def flush_before(self, line: int, depth: int, *, min_col: int = 0) -> None:
+        """Emit, as own-line comments, those that come before source line ``line``.
+
+        At the top level a blank line in the source between a comment block and
+        what follows it is kept, so file headers stay apart from the code.
+        """
+        last = 0
+        while (c := self._pending()) is not None and c.line < line and c.col > min_col:
+            if depth == 0 and last and c.line > last + 1 and self.lines and self.lines[-1]:
+                self.lines.append("")
+            self.lines.append(INDENT * depth + c.text)
+            self.next_comment += 1
+            last = c.line
+        if depth == 0 and last and line > last + 1 and line < 10**9 and self.lines[-1]:
+            self.lines.append("")
+
+    def trailing(self, line: int) -> str:
+        """The comment that ends source line ``line``, if any (consumed)."""
+        c = self._pending()
+        if c is not None and c.line == line:
+            self.next_comment += 1
+            return "  " + c.text
+        return ""
+
+    def rest(self) -> None:
+        while (c := self._pending()) is not None:
+            self.lines.append(c.text)
+            self.next_comment += 1
+
+    def emit(self, depth: int, text: str, origin: ir.Origin | None = None) -> None:
+        """One line; comments before it are flushed, a comment on its source line trails it."""
+        line = origin.line if origin is not None and origin.kind == "source" and origin.line else 0
+        if line:
+            self.flush_before(line, depth)
+        self.lines.append(INDENT * depth + text + (self.trailing(line) if line else ""))
+
+    # ---- declarations
+    def module(self, module: ir.Module) -> None:
+        previous: ir.Decl | None = None
+        decls = list(module.decls)
+        index = 0
+        while index < len(decls):
+            decl = decls[index]
+            if previous is not None and _blank_between(previous, decl):
+                self.lines.append("")
+            if isinstance(decl, ir.SymbolDecl):
+                group = [decl]
+                while (
+                    index + 1 < len(decls)
+                    and isinstance(nxt := decls[index + 1], ir.SymbolDecl)
+                    and nxt.kind == decl.kind
+                    and not self._comment_between(group[-1].origin, nxt.origin)
+                ):
+                    group.append(nxt)
+                    index += 1
+                self.emit(0, f"{decl.kind} {', '.join(s.name for s in group)}", decl.origin)
+            else:
+                next_line = _line(decls[index + 1].origin) if index + 1 < len(decls) else 10**9
+                self.decl(decl, next_line)
+            previous = decls[index]
+            index += 1
+        self.rest()
+
+    def _comment_between(self, a: ir.Origin, b: ir.Origin) -> bool:
+        c = self._pending()
+        return c is not None and _line(a) <= c.line <= _line(b) and a.kind == "source"
+
+    def decl(self, decl: ir.Decl, next_line: int) -> None:
+        if isinstance(decl, ir.Import):
+            self.emit(0, f"import {format_literal(decl.path)}", decl.origin)
+        elif isinstance(decl, ir.EnumDecl):
+            self.emit(0, f"enum {decl.name} {{ {', '.join(decl.members)} }}", decl.origin)
+        elif isinstance(decl, ir.LeafDecl):
+            text = f"{decl.kind} {decl.name}({format_params(decl.params)})"
+            if decl.description is not None:
+                text += " " + format_literal(decl.description)
+            self.emit(0, text, decl.origin)
+        elif isinstance(decl, ir.Alias):
+            self.emit(0, f"alias {decl.name} = {decl.target}", decl.origin)
+        elif isinstance(decl, ir.Primitive):
+            self.primitive(decl, next_line)
+        elif isinstance(decl, ir.Skill):
+            self.skill(decl, next_line)
+        else:  # pragma: no cover - every Decl is handled above
+            raise TypeError(f"cannot print {type(decl).__name__}")
+
+    def primitive(self, prim: ir.Primitive, next_line: int) -> None:
+        head = f"primitive {prim.name}({format_params(prim.params)})"
+        clauses = _primitive_clauses(prim)
+        one_line = _one_line(prim)
+        if one_line is not None:
+            self.emit(0, one_line, prim.origin)
+            return
+        self.emit(0, head + " {", prim.origin)
+        if prim.description is not None:
+            self.emit(1, format_literal(prim.description))
+        for text, origin in clauses:
+            self.emit(1, text, origin)
+        self.flush_before(next_line, 1, min_col=1)
+        self.lines.append("}")
+
+    def skill(self, skill: ir.Skill, next_line: int) -> None:
+        keyword = "task" if skill.is_task else "skill"
+        params = f"({format_params(skill.params)})" if skill.params or not skill.is_task else ""
+        self.emit(0, f"{keyword} {skill.name}{params} {{", skill.origin)
+        if skill.description is not None:
+            self.emit(1, format_literal(skill.description))
+        self.body(skill.body, 1)
+        self.flush_before(next_line, 1, min_col=1)
+        self.lines.append("}")
+
+    # ---- statements
+    def body(self, body: ir.Body, depth: int) -> None:
+        for stmt in body:
+            self.stmt(stmt, depth)
+
+    def block(self, head: str, stmt: ir.Stmt, body: ir.Body, depth: int) -> None:
+        self.emit(depth, head + " {", stmt.origin)
+        self.body(body, depth + 1)
+        self.close(stmt, depth)
+
+    def close(self, stmt: ir.Stmt, depth: int, text: str = "}") -> None:
+        o = stmt.origin
+        if o.kind == "source" and o.end_line:
+            self.flush_before(o.end_line, depth + 1)
+        self.lines.append(INDENT * depth + text)
+
+    def stmt(self, stmt: ir.Stmt, depth: int) -> None:
+        if isinstance(stmt, ir.Call):
+            self.emit(depth, format_call(stmt), stmt.origin)
+        elif isinstance(stmt, ir.Check):
+            self.emit(depth, "check " + format_cond(stmt.cond), stmt.origin)
+        elif isinstance(stmt, ir.Set):
+            self.emit(depth, f"set {stmt.key} = {format_value(stmt.value)}", stmt.origin)
+        elif isinstance(stmt, ir.Succeed):
+            self.emit(depth, "succeed", stmt.origin)
+        elif isinstance(stmt, ir.Fail):
+            self.emit(depth, "fail", stmt.origin)
+        elif isinstance(stmt, ir.If):
+            self.if_chain(stmt, depth)
+        elif isinstance(stmt, ir.While):
+            self.emit(depth, f"while {format_cond(stmt.cond)} {{", stmt.origin)
+            self.body(stmt.body, depth + 1)
+            if stmt.orelse is not None:
+                self.lines.append(INDENT * depth + "} else {")
+                self.body(stmt.orelse, depth + 1)
+            self.close(stmt, depth)
+        elif isinstance(stmt, ir.Until):
+            limit = f" max {stmt.max}" if stmt.max is not None else ""
+            self.block(f"until {format_cond(stmt.cond)}{limit}", stmt, stmt.body, depth)
+        elif isinstance(stmt, ir.Parallel):
+            counts = [
+                f"{k}={v}" for k, v in (("success", stmt.success), ("failure", stmt.failure)) if v is not None
+            ]
+            head = f"parallel({', '.join(counts)})" if counts else "parallel"
+            self.block(head, stmt, stmt.body, depth)
+        elif isinstance(stmt, ir.Retry):
+            self.block(f"retry({stmt.attempts})", stmt, stmt.body, depth)
+        elif isinstance(stmt, ir.Repeat):
+            self.block(f"repeat({stmt.cycles})", stmt, stmt.body, depth)
+        elif isinstance(stmt, ir.Timeout):
+            self.block(f"timeout({stmt.msec})", stmt, stmt.body, depth)
+        elif type(stmt) in _BLOCK_KEYWORDS:
+            self.block(_BLOCK_KEYWORDS[type(stmt)], stmt, ir.body_of(stmt)[0], depth)
+        else:  # pragma: no cover - a test checks every statement class is printable
+            raise TypeError(f"cannot print {type(stmt).__name__}")
+
+    def if_chain(self, stmt: ir.If, depth: int) -> None:
+        self.emit(depth, f"if {format_cond(stmt.cond)} {{", stmt.origin)
+        current: ir.If = stmt
+        while True:
+            self.body(current.then, depth + 1)
+            orelse = current.orelse
+            if orelse is None:
+                break
+            if len(orelse) == 1 and isinstance(orelse[0], ir.If):
+                current = orelse[0]
+                self.lines.append(INDENT * depth + f"}} else if {format_cond(current.cond)} {{")
+                continue
+            self.lines.append(INDENT * depth + "} else {")
+            self.body(orelse, depth + 1)
+            break
+        self.close(stmt, depth)
+
+
+_BLOCK_KEYWORDS: dict[type, str] = {
+    ir.Sequence: "sequence",
+    ir.MemorySequence: "memory sequence",
+    ir.Fallback: "fallback",
+    ir.ReactiveSequence: "reactive",
+    ir.ReactiveFallback: "reactive fallback",
+    ir.Invert: "invert",
+    ir.ForceSuccess: "force success",
+    ir.ForceFailure: "force failure",
+    ir.KeepRunning: "keep running",
+}
+
+PRINTABLE_STATEMENTS = frozenset(
+    {*_BLOCK_KEYWORDS, ir.Call, ir.Check, ir.Set, ir.Succeed, ir.Fail, ir.If, ir.While, ir.Until,
+     ir.Parallel, ir.Retry, ir.Repeat, ir.Timeout}
+)
+"""Statement classes the printer handles (a test checks this covers the IR)."""
+
+
+def _primitive_clauses(prim: ir.Primitive) -> list[tuple[str, ir.Origin]]:
+    clauses = []
+    if prim.requires is not None:
+        clauses.append(("requires " + format_cond(prim.requires), prim.requires.origin))
+    if prim.skip_when is not None:
+        clauses.append(("skip when " + format_cond(prim.skip_when), prim.skip_when.origin))
+    if prim.do is not None:
+        clauses.append(("do " + format_call(prim.do), prim.do.origin))
+    return clauses
+
+
+def _one_line(prim: ir.Primitive) -> str | None:
+    """The one-line form of a short primitive written on one line, else None."""
+    clauses = _primitive_clauses(prim)
+    head = f"primitive {prim.name}({format_params(prim.params)})"
+    text = f"{head} {{ {' '.join(t for t, _ in clauses)} }}"
+    same_line = all(_line(o) in (0, _line(prim.origin)) for _, o in clauses)
+    if prim.description is None and len(text) <= ONE_LINE_LIMIT and same_line:
+        return text
+    return None
+
+
+def _line(origin: ir.Origin) -> int:
+    return origin.line if origin.kind == "source" else 0
+
+
+_GROUP = {
+    ir.Import: 0,
+    ir.EnumDecl: 1,
+    ir.SymbolDecl: 2,
+    ir.LeafDecl: 3,
+    ir.Alias: 4,
+}
+
+
+def _blank_between(a: ir.Decl, b: ir.Decl) -> bool:
+    if isinstance(a, ir.Primitive | ir.Skill) or isinstance(b, ir.Primitive | ir.Skill):
+        # Consecutive one-line primitives stay together, like a table.
+        return not (
+            isinstance(a, ir.Primitive)
+            and isinstance(b, ir.Primitive)
+            and _one_line(a) is not None
+            and _one_line(b) is not None
+        )
+    return _GROUP[type(a)] != _GROUP[type(b)]
+
+
+def format_module(module: ir.Module, comments: Iterable[Comment] = ()) -> str:
+    """A module as canonical `.skill` source."""
+    printer = _Printer(comments)
+    printer.module(module)
+    text = "\n".join(printer.lines).rstrip("\n")
+    return text + "\n" if text else ""

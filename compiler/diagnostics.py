@@ -1,0 +1,215 @@
+"""Diagnostics: codes from one registry, positioned messages, rendering.
+
+A diagnostic is data.  Front ends and the checker collect them (one run
+reports all it can); the CLI renders them and maps them to exit codes.
+Rendered form::
+
+    examples/x.skill:3:14: error[E010]: undefined name `sim_crd`
+        transfer(sim_crd, platform)
+                 ^^^^^^^
+      hint: did you mean `sim_card`?
+"""
+
+from __future__ import annotations
+
+import difflib
+import enum
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+from .ir import Origin
+
+
+class Severity(enum.Enum):
+    """How bad a diagnostic is."""
+
+    ERROR = "error"
+    """The input is wrong: nothing is written."""
+    WARNING = "warning"
+    """Suspicious but accepted."""
+    NOTE = "note"
+    """Extra information attached to another diagnostic."""
+
+
+@dataclass(frozen=True, slots=True)
+class Code:
+    """One entry of the diagnostic registry."""
+
+    code: str
+    severity: Severity
+    summary: str
+
+
+_REGISTRY: dict[str, Code] = {}
+
+
+def _code(code: str, severity: Severity, summary: str) -> Code:
+    entry = Code(code, severity, summary)
+    _REGISTRY[code] = entry
+    return entry
+
+
+_E, _W = Severity.ERROR, Severity.WARNING
+
+# Input and syntax.
+E_READ = _code("E001", _E, "the file cannot be read")
+E_ENCODING = _code("E002", _E, "the file is not valid UTF-8 text")
+E_TOO_LARGE = _code("E003", _E, "the file is larger than the limit")
+E_SYNTAX = _code("E004", _E, "syntax error")
+E_NESTING = _code("E005", _E, "nesting is deeper than the limit")
+E_IMPORT_NOT_FOUND = _code("E006", _E, "an imported file cannot be found")
+E_IMPORT_CYCLE = _code("E007", _E, "imports form a cycle")
+E_MISPLACED_DESCRIPTION = _code("E008", _E, "a description string is not the first statement")
+E_EMPTY_BLOCK = _code("E009", _E, "a block has no statements")
+# Names.
+E_UNDEFINED = _code("E010", _E, "a name is not defined")
+E_DUPLICATE = _code("E011", _E, "a name is defined twice")
+E_RESERVED = _code("E012", _E, "a name clashes with a BehaviorTree.CPP built-in node")
+E_RECURSION = _code("E013", _E, "skills call each other in a cycle")
+E_NOT_CALLABLE = _code("E014", _E, "the name is not something that can be called here")
+E_NOT_CONDITION = _code("E015", _E, "a condition is required here")
+E_NOT_VALUE = _code("E016", _E, "the name is not a value")
+# Calls and types.
+E_ARITY = _code("E020", _E, "wrong number of arguments")
+E_UNKNOWN_KEYWORD = _code("E021", _E, "no parameter has this name")
+E_DUPLICATE_ARGUMENT = _code("E022", _E, "a parameter is given twice")
+E_POSITIONAL_AFTER_KEYWORD = _code("E023", _E, "a positional argument follows a keyword argument")
+E_TYPE = _code("E024", _E, "the value has the wrong type")
+E_ENUM_MEMBER = _code("E025", _E, "the enum has no such member")
+E_UNKNOWN_TYPE = _code("E026", _E, "the type is not defined")
+E_BAD_COUNT = _code("E027", _E, "a count or duration is out of range")
+E_MISSING_DEFAULT = _code("E028", _E, "a parameter without default follows one with a default")
+# Entry points.
+E_MAIN = _code("E030", _E, "the entry point is missing or ambiguous")
+# XML import.
+E_XML_MALFORMED = _code("E040", _E, "the XML is malformed")
+E_XML_FORBIDDEN = _code("E041", _E, "the XML uses a forbidden feature (DTD, entities)")
+E_XML_STRUCTURE = _code("E042", _E, "the XML is not a BehaviorTree.CPP v4 file")
+E_XML_UNSUPPORTED = _code("E043", _E, "the node cannot be expressed in the skill language")
+# Warnings.
+W_UNUSED_PARAMETER = _code("W101", _W, "a parameter is never used")
+W_INFERRED_LEAF = _code("W102", _W, "a leaf was not declared and its declaration was inferred")
+W_EMPTY_LIBRARY = _code("W103", _W, "the file defines no tree")
+
+
+def registry() -> Sequence[Code]:
+    """Every diagnostic code, in code order."""
+    return sorted(_REGISTRY.values(), key=lambda c: c.code)
+
+
+@dataclass(frozen=True, slots=True)
+class Diagnostic:
+    """One positioned message."""
+
+    code: Code
+    message: str
+    origin: Origin | None
+    hint: str | None = None
+    notes: tuple[tuple[str, Origin | None], ...] = ()
+
+    @property
+    def severity(self) -> Severity:
+        """The severity of this diagnostic's code."""
+        return self.code.severity
+
+    @property
+    def is_error(self) -> bool:
+        """True when the diagnostic stops compilation."""
+        return self.code.severity is Severity.ERROR
+
+
+@dataclass
+class DiagnosticSink:
+    """Collects diagnostics during one run, with the source texts to quote."""
+
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    sources: dict[str, str] = field(default_factory=dict)
+
+    def add(
+        self,
+        code: Code,
+        message: str,
+        origin: Origin | None,
+        hint: str | None = None,
+        notes: Iterable[tuple[str, Origin | None]] = (),
+    ) -> None:
+        """Record one diagnostic."""
+        self.diagnostics.append(Diagnostic(code, message, origin, hint, tuple(notes)))
+
+    @property
+    def has_errors(self) -> bool:
+        """True when at least one error was recorded."""
+        return any(d.is_error for d in self.diagnostics)
+
+    def sorted(self) -> list[Diagnostic]:
+        """Diagnostics in file, line, column order (stable for equal positions)."""
+
+        def key(d: Diagnostic) -> tuple[str, int, int]:
+            o = d.origin
+            return (o.source, o.line, o.col) if o else ("", 0, 0)
+
+        return sorted(self.diagnostics, key=key)
+
+    def render(self) -> str:
+        """All diagnostics as text, followed by a count line when there are any."""
+        parts = [render(d, self.sources) for d in self.sorted()]
+        errors = sum(1 for d in self.diagnostics if d.is_error)
+        warnings = sum(1 for d in self.diagnostics if d.severity is Severity.WARNING)
+        if parts:
+            parts.append(f"{_plural(errors, 'error')}, {_plural(warnings, 'warning')}\n")
+        return "".join(parts)
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}" + ("" if n == 1 else "s")
+
+
+def render(diagnostic: Diagnostic, sources: dict[str, str]) -> str:
+    """Render one diagnostic with its source line, a caret and a hint."""
+    o = diagnostic.origin
+    where = f"{o.source}:{o.line}:{o.col}: " if o and o.line else (f"{o.source}: " if o else "")
+    out = [f"{where}{diagnostic.severity.value}[{diagnostic.code.code}]: {diagnostic.message}\n"]
+    if o is not None and o.line:
+        out.extend(_quote(sources.get(o.source), o))
+    if diagnostic.hint:
+        out.append(f"  hint: {diagnostic.hint}\n")
+    for text, note_origin in diagnostic.notes:
+        if note_origin is not None and note_origin.line:
+            out.append(f"  note: {note_origin.source}:{note_origin.line}:{note_origin.col}: {text}\n")
+        else:
+            out.append(f"  note: {text}\n")
+    return "".join(out)
+
+
+_MAX_QUOTE = 200
+
+
+def _quote(text: str | None, o: Origin) -> list[str]:
+    if text is None:
+        return []
+    lines = text.splitlines()
+    if not 1 <= o.line <= len(lines):
+        return []
+    line = lines[o.line - 1].replace("\t", " ")
+    start = max(o.col - 1, 0)
+    if len(line) > _MAX_QUOTE:
+        # Keep the quoted window around the caret so huge lines stay readable.
+        lo = max(0, start - _MAX_QUOTE // 2)
+        line, start = line[lo : lo + _MAX_QUOTE], start - lo
+    if o.end_line == o.line and o.end_col > o.col:
+        width = o.end_col - o.col
+    else:
+        width = 1
+    width = max(1, min(width, len(line) - start)) if start < len(line) else 1
+    return [f"    {line}\n", f"    {' ' * start}{'^' * width}\n"]
+
+
+def suggest(name: str, candidates: Iterable[str]) -> str | None:
+    """A 'did you mean' hint for a misspelt name, or None."""
+    pool = sorted(set(candidates))
+    close = difflib.get_close_matches(name, pool, n=1, cutoff=0.6)
+    if not close:
+        lowered = {c.lower(): c for c in pool}
+        if name.lower() in lowered:
+            close = [lowered[name.lower()]]
+    return f"did you mean `{close[0]}`?" if close else None

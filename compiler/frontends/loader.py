@@ -1,0 +1,158 @@
+"""Reading `.skill` files and resolving their imports into one program.
+
+Imports resolve relative to the importing file, then in the standard
+library (``stdlib_skills/``).  A file is loaded once however often it is
+imported; an import cycle is an error that names the cycle.
+"""
+
+from __future__ import annotations
+
+import os
+from importlib import resources
+from pathlib import Path
+
+from .. import ir
+from ..diagnostics import (
+    E_ENCODING,
+    E_IMPORT_CYCLE,
+    E_IMPORT_NOT_FOUND,
+    E_READ,
+    E_TOO_LARGE,
+    DiagnosticSink,
+)
+from .source import MAX_SOURCE_BYTES, parse_module
+
+
+def stdlib_dir() -> Path:
+    """The folder holding the standard library's `.skill` files."""
+    return Path(str(resources.files("skillc.stdlib_skills")))
+
+
+def display_path(path: Path) -> str:
+    """A path as diagnostics show it: relative to the working directory when inside it."""
+    try:
+        rel = os.path.relpath(path)
+    except ValueError:
+        return str(path)
+    return str(path) if rel.startswith("..") else rel
+
+
+def read_source(path: Path, shown: str, sink: DiagnosticSink, origin: ir.Origin | None = None) -> str | None:
+    """A file's text, or None after reporting why it cannot be read as skill source."""
+    try:
+        size = path.stat().st_size
+        if size > MAX_SOURCE_BYTES:
+            sink.add(
+                E_TOO_LARGE,
+                f"`{shown}` is {size / 1e6:.1f} MB; the limit is {MAX_SOURCE_BYTES // 2**20} MiB",
+                origin or ir.Origin(shown),
+            )
+            return None
+        data = path.read_bytes()
+    except IsADirectoryError:
+        sink.add(E_READ, f"`{shown}` is a directory, not a .skill file", origin or ir.Origin(shown))
+        return None
+    except OSError as err:
+        sink.add(E_READ, f"cannot read `{shown}`: {err.strerror or err}", origin or ir.Origin(shown))
+        return None
+    return decode_source(data, shown, sink)
+
+
+def decode_source(data: bytes, shown: str, sink: DiagnosticSink) -> str | None:
+    """UTF-8 text of a file's bytes, or None after reporting the first bad byte."""
+    if len(data) > MAX_SOURCE_BYTES:
+        sink.add(E_TOO_LARGE, f"the input is larger than {MAX_SOURCE_BYTES // 2**20} MiB", ir.Origin(shown))
+        return None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        line = data.count(b"\n", 0, err.start) + 1
+        col = err.start - (data.rfind(b"\n", 0, err.start) + 1) + 1
+        sink.add(
+            E_ENCODING,
+            f"byte 0x{data[err.start]:02x} at offset {err.start} is not valid UTF-8",
+            ir.Origin(shown, line, col, line, col + 1),
+            hint="skill files are UTF-8 text; is this a binary file?",
+        )
+        return None
+    return text.removeprefix("\ufeff")
+
+
+def load_program(path: Path, sink: DiagnosticSink) -> ir.Program | None:
+    """Parse a root file and everything it imports, or None after reporting errors."""
+    loader = _Loader(sink)
+    root = loader.load(path.resolve(), display_path(path), None, ())
+    if root is None or sink.has_errors:
+        return None
+    return ir.Program(tuple(loader.modules), root)
+
+
+def program_from_text(text: str, shown: str, sink: DiagnosticSink, base_dir: Path | None = None) -> ir.Program | None:
+    """Parse source text that is not on disk (its imports resolve from ``base_dir``)."""
+    loader = _Loader(sink)
+    virtual = (base_dir or Path.cwd()).resolve() / "<text>"
+    module = parse_module(text, shown, sink)
+    if module is None:
+        return None
+    loader.resolve_imports(module, virtual, (virtual,))
+    loader.modules.append(module)
+    if sink.has_errors:
+        return None
+    return ir.Program(tuple(loader.modules), shown)
+
+
+class _Loader:
+    def __init__(self, sink: DiagnosticSink) -> None:
+        self.sink = sink
+        self.modules: list[ir.Module] = []
+        self.done: dict[Path, str] = {}
+
+    def load(
+        self, path: Path, shown: str, origin: ir.Origin | None, stack: tuple[Path, ...]
+    ) -> str | None:
+        if path in self.done:
+            return self.done[path]
+        text = read_source(path, shown, self.sink, origin)
+        if text is None:
+            return None
+        module = parse_module(text, shown, self.sink)
+        if module is None:
+            return None
+        self.resolve_imports(module, path, (*stack, path))
+        self.done[path] = shown
+        self.modules.append(module)
+        return shown
+
+    def resolve_imports(self, module: ir.Module, path: Path, stack: tuple[Path, ...]) -> None:
+        for decl in module.decls:
+            if not isinstance(decl, ir.Import):
+                continue
+            target = self._find(decl, path.parent)
+            if target is None:
+                continue
+            if target in stack:
+                cycle = [*stack[stack.index(target) :], target]
+                shown = " → ".join(display_path(p) for p in cycle)
+                self.sink.add(
+                    E_IMPORT_CYCLE,
+                    f"import cycle: {shown}",
+                    decl.origin,
+                    hint="move the shared declarations into a file that both import",
+                )
+                continue
+            self.load(target, display_path(target), decl.origin, stack)
+
+    def _find(self, decl: ir.Import, base: Path) -> Path | None:
+        name = decl.path if decl.path.endswith(".skill") else f"{decl.path}.skill"
+        candidates = [base / name, stdlib_dir() / name]
+        for candidate in candidates:
+            if candidate.is_file():
+                return candidate.resolve()
+        available = sorted(p.stem for p in stdlib_dir().glob("*.skill"))
+        self.sink.add(
+            E_IMPORT_NOT_FOUND,
+            f"cannot find `{name}` next to this file or in the standard library",
+            decl.origin,
+            hint=f"the standard library has: {', '.join(available)}" if available else None,
+        )
+        return None

@@ -1,0 +1,563 @@
+"""Front end for `.skill` source: text → lark parse → IR module.
+
+The transformer's methods are named after the grammar's rules
+(``grammar/skill.lark``).  Syntax errors become diagnostics with the
+position, the offending token and what was expected; nothing here raises
+to the caller.
+"""
+
+from __future__ import annotations
+
+import ast
+import functools
+from importlib import resources
+from typing import Any
+
+from lark import Lark, Token, Transformer, v_args
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+from lark.tree import Meta
+
+from .. import ir
+from ..backends.skill_source import Comment
+from ..diagnostics import (
+    E_ENCODING,
+    E_MISPLACED_DESCRIPTION,
+    E_NESTING,
+    E_SYNTAX,
+    E_TOO_LARGE,
+    DiagnosticSink,
+)
+
+MAX_SOURCE_BYTES = 16 * 1024 * 1024
+"""Larger files are refused: no hand-written or generated skill library is that big."""
+
+MAX_NESTING = 200
+"""Deepest nesting of braces and parentheses accepted (BT.CPP itself stops at 256)."""
+
+
+_seen_comments: list[Token] = []
+"""Comments the lexer passed over during the latest parse (the formatter puts them back)."""
+
+
+@functools.cache
+def parser() -> Lark:
+    """The LALR parser for the skill language, built once."""
+    text = resources.files("skillc.grammar").joinpath("skill.lark").read_text(encoding="utf-8")
+    return Lark(
+        text,
+        parser="lalr",
+        lexer="contextual",
+        propagate_positions=True,
+        cache=False,
+        lexer_callbacks={"COMMENT": _seen_comments.append},
+    )
+
+
+def parse_with_comments(text: str, path: str, sink: DiagnosticSink) -> tuple[ir.Module | None, list[Comment]]:
+    """Parse a file and also return its comments, for the formatter."""
+    _seen_comments.clear()
+    module = parse_module(text, path, sink)
+    comments = [Comment(t.line or 0, t.column or 0, str(t).rstrip()) for t in _seen_comments]
+    _seen_comments.clear()
+    return module, comments
+
+
+# Friendly names for the terminals lark reports as expected.
+_TERMINAL_NAMES = {
+    "NAME": "a name",
+    "STRING": "a string",
+    "SIGNED_NUMBER": "a number",
+    "SIGNED_INT": "an integer",
+    "INT": "an integer",
+    "LPAR": "`(`",
+    "RPAR": "`)`",
+    "LBRACE": "`{`",
+    "RBRACE": "`}`",
+    "COMMA": "`,`",
+    "COLON": "`:`",
+    "EQUAL": "`=`",
+    "SEMICOLON": "`;`",
+    "SYMBOL_KIND": "`object` or `location`",
+    "LEAF_KIND": "`condition` or `action`",
+    "$END": "the end of the file",
+}
+
+
+def _expected(names: set[str]) -> str:
+    shown = set()
+    for name in names:
+        if name in _TERMINAL_NAMES:
+            shown.add(_TERMINAL_NAMES[name])
+        elif name.isupper() and not name.startswith("__"):
+            shown.add(f"`{name.lower()}`")
+    items = sorted(shown)
+    if len(items) > 8:
+        items = [*items[:8], "…"]
+    return ", ".join(items)
+
+
+def _syntax_hint(err: UnexpectedInput, text: str) -> str | None:
+    if isinstance(err, UnexpectedToken):
+        expected = set(err.expected)
+        tok = err.token
+        if tok.type == "EQUAL" and "COLON" in expected:
+            return "a parameter is written `name: Type` (with a colon)"
+        if tok.type == "NAME" and "LPAR" in expected:
+            return "a call needs parentheses, even with no arguments: `name()`"
+        if "RBRACE" in expected and tok.type == "$END":
+            return "a `}` is missing"
+        if "RPAR" in expected and tok.type not in ("RPAR",):
+            return "a `)` may be missing"
+    return None
+
+
+def _origin_from(path: str, line: int, col: int, end_line: int, end_col: int) -> ir.Origin:
+    return ir.Origin(path, line, col, end_line, end_col)
+
+
+def parse_module(text: str, path: str, sink: DiagnosticSink) -> ir.Module | None:
+    """Parse one file's text into an IR module, or None after reporting errors."""
+    sink.sources[path] = text
+    if "\x00" in text:
+        sink.add(E_ENCODING, "the file contains NUL bytes: it looks binary", ir.Origin(path, 1, 1))
+        return None
+    depth_error = _nesting_error(text, path)
+    if depth_error is not None:
+        sink.add(
+            E_NESTING,
+            f"nesting is deeper than {MAX_NESTING} levels",
+            depth_error,
+            hint="split the skill into smaller skills",
+        )
+        return None
+    _seen_comments.clear()
+    try:
+        tree = parser().parse(text)
+    except UnexpectedInput as err:
+        _report_syntax(err, text, path, sink)
+        return None
+    try:
+        decls = _ToIR(path, sink).transform(tree)
+    except RecursionError:
+        sink.add(E_NESTING, "the expression is nested too deeply", ir.Origin(path, 1, 1))
+        return None
+    return ir.Module(path, tuple(decls), origin=ir.Origin(path, 1, 1))
+
+
+def _report_syntax(err: UnexpectedInput, text: str, path: str, sink: DiagnosticSink) -> None:
+    line, col = max(err.line, 1), max(err.column, 1)
+    if isinstance(err, UnexpectedToken):
+        tok = err.token
+        if tok.type == "$END":
+            found = "the end of the file"
+            lines = text.splitlines() or [""]
+            line, col = len(lines), len(lines[-1]) + 1
+            end = col
+        else:
+            found = f"`{tok.value}`"
+            end = col + max(len(str(tok.value)), 1)
+        message = f"unexpected {found}; expected {_expected(set(err.expected))}"
+        origin = _origin_from(path, line, col, line, end)
+    elif isinstance(err, UnexpectedCharacters):
+        ch = text[err.pos_in_stream] if err.pos_in_stream < len(text) else ""
+        message = f"unexpected character {ch!r}"
+        if ch == "'":
+            message += " (strings use double quotes)"
+        origin = _origin_from(path, line, col, line, col + 1)
+    elif isinstance(err, UnexpectedEOF):
+        message = "unexpected end of the file"
+        origin = _origin_from(path, line, col, line, col)
+    else:  # pragma: no cover - lark has no other subclasses
+        message = str(err)
+        origin = _origin_from(path, line, col, line, col)
+    sink.add(E_SYNTAX, message, origin, hint=_syntax_hint(err, text))
+
+
+def _nesting_error(text: str, path: str) -> ir.Origin | None:
+    """The position where brace/parenthesis nesting first passes the limit (strings and comments skipped)."""
+    depth = 0
+    line, col = 1, 0
+    in_string = in_comment = escaped = False
+    for ch in text:
+        col += 1
+        if ch == "\n":
+            line, col = line + 1, 0
+            in_comment = False
+            in_string = False
+            continue
+        if in_comment:
+            continue
+        if in_string:
+            if escaped:
+                escaped = False
+            elif ch == "\\":
+                escaped = True
+            elif ch == '"':
+                in_string = False
+            continue
+        if ch == "#":
+            in_comment = True
+        elif ch == '"':
+            in_string = True
+        elif ch in "({":
+            depth += 1
+            if depth > MAX_NESTING:
+                return ir.Origin(path, line, col, line, col + 1)
+        elif ch in ")}":
+            depth -= 1
+    return None
+
+
+def _unquote(token: str) -> str:
+    # The grammar admits only \" \\ \n \t escapes, which Python's literal syntax reads the same way.
+    value = ast.literal_eval(token)
+    assert isinstance(value, str)
+    return value
+
+
+@v_args(meta=True)
+class _ToIR(Transformer[Token, list[ir.Decl]]):
+    """Grammar rules → IR nodes (method names are rule names)."""
+
+    def __init__(self, path: str, sink: DiagnosticSink) -> None:
+        super().__init__(visit_tokens=False)
+        self.path = path
+        self.sink = sink
+
+    # ---- positions
+    def _o(self, meta: Meta) -> ir.Origin:
+        if getattr(meta, "empty", True):
+            return ir.Origin(self.path)
+        return ir.Origin(self.path, meta.line, meta.column, meta.end_line, meta.end_column)
+
+    def _t(self, tok: Token) -> ir.Origin:
+        return ir.Origin(
+            self.path,
+            tok.line or 0,
+            tok.column or 0,
+            tok.end_line or 0,
+            tok.end_column or 0,
+        )
+
+    # ---- top level
+    def start(self, meta: Meta, items: list[Any]) -> list[ir.Decl]:
+        decls: list[ir.Decl] = []
+        for item in items:
+            if isinstance(item, list):
+                decls.extend(item)
+            elif item is not None and not isinstance(item, Token):
+                decls.append(item)
+        return decls
+
+    def import_decl(self, meta: Meta, c: list[Any]) -> ir.Import:
+        return ir.Import(_unquote(c[0]), origin=self._o(meta))
+
+    def enum_decl(self, meta: Meta, c: list[Any]) -> ir.EnumDecl:
+        members = tuple(str(t) for t in c[1]) if c[1] is not None else ()
+        return ir.EnumDecl(str(c[0]), members, origin=self._t(c[0]))
+
+    def name_list(self, meta: Meta, c: list[Token]) -> list[Token]:
+        return list(c)
+
+    def symbol_decl(self, meta: Meta, c: list[Any]) -> list[ir.SymbolDecl]:
+        kind = str(c[0])
+        assert kind in ("object", "location")
+        return [ir.SymbolDecl(kind, str(t), origin=self._t(t)) for t in c[1]]  # type: ignore[arg-type]
+
+    def leaf_decl(self, meta: Meta, c: list[Any]) -> ir.LeafDecl:
+        kind, name, params, desc = c
+        return ir.LeafDecl(
+            str(kind),  # type: ignore[arg-type]
+            str(name),
+            tuple(params or ()),
+            _unquote(desc) if desc is not None else None,
+            origin=self._t(name),
+        )
+
+    def alias_decl(self, meta: Meta, c: list[Token]) -> ir.Alias:
+        return ir.Alias(str(c[0]), str(c[1]), origin=self._t(c[0]))
+
+    def params(self, meta: Meta, c: list[ir.Param]) -> list[ir.Param]:
+        return list(c)
+
+    def param(self, meta: Meta, c: list[Any]) -> ir.Param:
+        name, type_tok, default = c
+        return ir.Param(
+            str(name),
+            ir.TypeRef(str(type_tok), origin=self._t(type_tok)),
+            default,
+            origin=self._t(name),
+        )
+
+    # ---- primitives
+    def primitive_decl(self, meta: Meta, c: list[Any]) -> ir.Primitive:
+        name, params, *parts = c
+        requires = skip = do = None
+        description = None
+        seen: dict[str, ir.Origin] = {}
+        for index, (kind, value, origin) in enumerate(p for p in parts if isinstance(p, tuple)):
+            if kind in seen:
+                self.sink.add(
+                    E_SYNTAX,
+                    f"`{_CLAUSE_WORDS[kind]}` appears twice in primitive `{name}`",
+                    origin,
+                    notes=[("first here", seen[kind])],
+                )
+                continue
+            seen[kind] = origin
+            if kind == "description":
+                if index != 0:
+                    self.sink.add(
+                        E_MISPLACED_DESCRIPTION,
+                        "a description must come first in the primitive",
+                        origin,
+                    )
+                description = value
+            elif kind == "requires":
+                requires = value
+            elif kind == "skip_when":
+                skip = value
+            else:
+                do = value
+        return ir.Primitive(
+            str(name), tuple(params or ()), requires, skip, do, description, origin=self._t(name)
+        )
+
+    def prim_description(self, meta: Meta, c: list[Any]) -> tuple[str, Any, ir.Origin]:
+        return ("description", _unquote(c[0]), self._t(c[0]))
+
+    def requires(self, meta: Meta, c: list[Any]) -> tuple[str, Any, ir.Origin]:
+        return ("requires", c[0], self._o(meta))
+
+    def skip_when(self, meta: Meta, c: list[Any]) -> tuple[str, Any, ir.Origin]:
+        return ("skip_when", c[0], self._o(meta))
+
+    def do_clause(self, meta: Meta, c: list[Any]) -> tuple[str, Any, ir.Origin]:
+        return ("do", c[0], self._o(meta))
+
+    # ---- skills and tasks
+    def _skill(self, meta: Meta, c: list[Any], is_task: bool) -> ir.Skill:
+        name, params, body = c
+        description = None
+        stmts: list[ir.Stmt] = []
+        for index, stmt in enumerate(body):
+            if isinstance(stmt, _Description):
+                if index == 0:
+                    description = stmt.text
+                else:
+                    self.sink.add(
+                        E_MISPLACED_DESCRIPTION,
+                        "a string can only be the first statement (the skill's description)",
+                        stmt.origin,
+                    )
+            else:
+                stmts.append(stmt)
+        return ir.Skill(
+            str(name), tuple(params or ()), tuple(stmts), description, is_task, origin=self._t(name)
+        )
+
+    def skill_decl(self, meta: Meta, c: list[Any]) -> ir.Skill:
+        return self._skill(meta, c, is_task=False)
+
+    def task_decl(self, meta: Meta, c: list[Any]) -> ir.Skill:
+        return self._skill(meta, c, is_task=True)
+
+    def block(self, meta: Meta, c: list[Any]) -> list[Any]:
+        return [s for s in c if not isinstance(s, Token)]
+
+    def _body(self, block: list[Any]) -> ir.Body:
+        for stmt in block:
+            if isinstance(stmt, _Description):
+                self.sink.add(
+                    E_MISPLACED_DESCRIPTION,
+                    "a string can only be the first statement of a skill (its description)",
+                    stmt.origin,
+                )
+        return tuple(s for s in block if not isinstance(s, _Description))
+
+    # ---- statements
+    def description(self, meta: Meta, c: list[Token]) -> _Description:
+        return _Description(_unquote(c[0]), self._t(c[0]))
+
+    def check(self, meta: Meta, c: list[Any]) -> ir.Check:
+        return ir.Check(c[0], origin=self._o(meta))
+
+    def sequence(self, meta: Meta, c: list[Any]) -> ir.Sequence:
+        return ir.Sequence(self._body(c[0]), origin=self._o(meta))
+
+    def memory_sequence(self, meta: Meta, c: list[Any]) -> ir.MemorySequence:
+        return ir.MemorySequence(self._body(c[0]), origin=self._o(meta))
+
+    def fallback(self, meta: Meta, c: list[Any]) -> ir.Fallback:
+        return ir.Fallback(self._body(c[0]), origin=self._o(meta))
+
+    def reactive(self, meta: Meta, c: list[Any]) -> ir.ReactiveSequence:
+        return ir.ReactiveSequence(self._body(c[0]), origin=self._o(meta))
+
+    def reactive_fallback(self, meta: Meta, c: list[Any]) -> ir.ReactiveFallback:
+        return ir.ReactiveFallback(self._body(c[0]), origin=self._o(meta))
+
+    def parallel(self, meta: Meta, c: list[Any]) -> ir.Parallel:
+        kwargs, body = c
+        counts: dict[str, int] = {}
+        for key, value, origin in kwargs or ():
+            if key not in ("success", "failure"):
+                self.sink.add(
+                    E_SYNTAX,
+                    f"`parallel` takes `success=` and `failure=`, not `{key}=`",
+                    origin,
+                )
+            elif key in counts:
+                self.sink.add(E_SYNTAX, f"`{key}=` is given twice", origin)
+            else:
+                counts[key] = value
+        return ir.Parallel(
+            self._body(body), counts.get("success"), counts.get("failure"), origin=self._o(meta)
+        )
+
+    def kwargs(self, meta: Meta, c: list[Any]) -> list[Any]:
+        return list(c)
+
+    def kwarg(self, meta: Meta, c: list[Any]) -> tuple[str, int, ir.Origin]:
+        return (str(c[0]), c[1], self._t(c[0]))
+
+    def signed_int(self, meta: Meta, c: list[Token]) -> int:
+        return int(c[0])
+
+    def if_stmt(self, meta: Meta, c: list[Any]) -> ir.If:
+        cond, then, orelse = c
+        if isinstance(orelse, ir.If):
+            orelse_body: ir.Body | None = (orelse,)
+        elif orelse is None:
+            orelse_body = None
+        else:
+            orelse_body = self._body(orelse)
+        return ir.If(cond, self._body(then), orelse_body, origin=self._o(meta))
+
+    def while_stmt(self, meta: Meta, c: list[Any]) -> ir.While:
+        cond, body, orelse = c
+        return ir.While(
+            cond,
+            self._body(body),
+            self._body(orelse) if orelse is not None else None,
+            origin=self._o(meta),
+        )
+
+    def until(self, meta: Meta, c: list[Any]) -> ir.Until:
+        cond, max_tok, body = c
+        return ir.Until(
+            cond,
+            self._body(body),
+            int(max_tok) if max_tok is not None else None,
+            origin=self._o(meta),
+        )
+
+    def retry(self, meta: Meta, c: list[Any]) -> ir.Retry:
+        return ir.Retry(c[0], self._body(c[1]), origin=self._o(meta))
+
+    def repeat(self, meta: Meta, c: list[Any]) -> ir.Repeat:
+        return ir.Repeat(c[0], self._body(c[1]), origin=self._o(meta))
+
+    def timeout(self, meta: Meta, c: list[Any]) -> ir.Timeout:
+        return ir.Timeout(c[0], self._body(c[1]), origin=self._o(meta))
+
+    def invert(self, meta: Meta, c: list[Any]) -> ir.Invert:
+        return ir.Invert(self._body(c[0]), origin=self._o(meta))
+
+    def force_success(self, meta: Meta, c: list[Any]) -> ir.ForceSuccess:
+        return ir.ForceSuccess(self._body(c[0]), origin=self._o(meta))
+
+    def force_failure(self, meta: Meta, c: list[Any]) -> ir.ForceFailure:
+        return ir.ForceFailure(self._body(c[0]), origin=self._o(meta))
+
+    def keep_running(self, meta: Meta, c: list[Any]) -> ir.KeepRunning:
+        return ir.KeepRunning(self._body(c[0]), origin=self._o(meta))
+
+    def set_stmt(self, meta: Meta, c: list[Any]) -> ir.Set:
+        return ir.Set(str(c[0]), c[1], origin=self._o(meta))
+
+    def succeed(self, meta: Meta, c: list[Any]) -> ir.Succeed:
+        return ir.Succeed(origin=self._o(meta))
+
+    def fail(self, meta: Meta, c: list[Any]) -> ir.Fail:
+        return ir.Fail(origin=self._o(meta))
+
+    # ---- calls and values
+    def call(self, meta: Meta, c: list[Any]) -> ir.Call:
+        name, args = c
+        return ir.Call(str(name), tuple(args or ()), origin=self._t(name))
+
+    def args(self, meta: Meta, c: list[ir.Arg]) -> list[ir.Arg]:
+        return list(c)
+
+    def arg(self, meta: Meta, c: list[Any]) -> ir.Arg:
+        value = c[0]
+        return ir.Arg(value, None, origin=value.origin)
+
+    def keyword_arg(self, meta: Meta, c: list[Any]) -> ir.Arg:
+        return ir.Arg(c[1], str(c[0]), origin=self._o(meta))
+
+    def name(self, meta: Meta, c: list[Token]) -> ir.Name:
+        return ir.Name(str(c[0]), origin=self._t(c[0]))
+
+    def string(self, meta: Meta, c: list[Token]) -> ir.Literal:
+        return ir.Literal(_unquote(c[0]), origin=self._t(c[0]))
+
+    def number(self, meta: Meta, c: list[Token]) -> ir.Literal:
+        text = str(c[0])
+        value: int | float = (
+            float(text) if any(ch in text for ch in ".eE") else int(text)
+        )
+        return ir.Literal(value, origin=self._t(c[0]))
+
+    def true(self, meta: Meta, c: list[Any]) -> ir.Literal:
+        return ir.Literal(True, origin=self._o(meta))
+
+    def false(self, meta: Meta, c: list[Any]) -> ir.Literal:
+        return ir.Literal(False, origin=self._o(meta))
+
+    # ---- conditions
+    def paren(self, meta: Meta, c: list[Any]) -> ir.Cond:
+        # Marked so that `(a and b) and c` keeps its nesting instead of flattening.
+        inner = c[0]
+        if isinstance(inner, ir.And | ir.Or):
+            o = inner.origin
+            return type(inner)(inner.operands, origin=ir.Origin(o.source, o.line, o.col, o.end_line, o.end_col, o.kind, "paren"))
+        return inner  # type: ignore[no-any-return]
+
+    def or_(self, meta: Meta, c: list[Any]) -> ir.Or:
+        left, right = c
+        ops = (*left.operands, right) if isinstance(left, ir.Or) and left.origin.detail != "paren" else (left, right)
+        return ir.Or(ops, origin=self._o(meta))
+
+    def and_(self, meta: Meta, c: list[Any]) -> ir.And:
+        left, right = c
+        ops = (*left.operands, right) if isinstance(left, ir.And) and left.origin.detail != "paren" else (left, right)
+        return ir.And(ops, origin=self._o(meta))
+
+    def not_(self, meta: Meta, c: list[Any]) -> ir.Not:
+        return ir.Not(c[0], origin=self._o(meta))
+
+    def const_true(self, meta: Meta, c: list[Any]) -> ir.Const:
+        return ir.Const(True, origin=self._o(meta))
+
+    def const_false(self, meta: Meta, c: list[Any]) -> ir.Const:
+        return ir.Const(False, origin=self._o(meta))
+
+
+_CLAUSE_WORDS = {
+    "description": "description",
+    "requires": "requires",
+    "skip_when": "skip when",
+    "do": "do",
+}
+
+
+class _Description:
+    """A string statement, kept apart until the skill decides it is a description."""
+
+    __slots__ = ("origin", "text")
+
+    def __init__(self, text: str, origin: ir.Origin) -> None:
+        self.text = text
+        self.origin = origin

@@ -1,0 +1,603 @@
+"""Name resolution and type checking of an IR program.
+
+One pass collects every declaration into a :class:`Scope`; a second checks
+each definition: calls (arity, keywords, argument types), conditions,
+counts, names (with "did you mean" hints) and recursion (cycles found with
+networkx).  Every error that can be found is reported, not only the first.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+import networkx as nx
+
+from . import ir
+from .diagnostics import (
+    E_ARITY,
+    E_BAD_COUNT,
+    E_DUPLICATE,
+    E_DUPLICATE_ARGUMENT,
+    E_EMPTY_BLOCK,
+    E_ENUM_MEMBER,
+    E_MISSING_DEFAULT,
+    E_NOT_CALLABLE,
+    E_NOT_CONDITION,
+    E_NOT_VALUE,
+    E_POSITIONAL_AFTER_KEYWORD,
+    E_RECURSION,
+    E_RESERVED,
+    E_TYPE,
+    E_UNDEFINED,
+    E_UNKNOWN_KEYWORD,
+    E_UNKNOWN_TYPE,
+    W_UNUSED_PARAMETER,
+    DiagnosticSink,
+    suggest,
+)
+
+BTCPP_BUILTIN_IDS = frozenset(
+    """
+    Sequence SequenceWithMemory ReactiveSequence AsyncSequence Fallback ReactiveFallback
+    AsyncFallback Parallel ParallelAll IfThenElse WhileDoElse Switch2 Switch3 Switch4 Switch5
+    Switch6 TryCatch Inverter ForceSuccess ForceFailure KeepRunningUntilFailure Repeat
+    RetryUntilSuccessful Timeout Delay RunOnce Precondition SubTree LoopInt LoopBool LoopDouble
+    LoopString SkipUnlessUpdated WaitValueUpdate AlwaysSuccess AlwaysFailure Script
+    ScriptCondition SetBlackboard UnsetBlackboard Sleep WasEntryUpdated EntryUpdated
+    Action Condition Control Decorator BehaviorTree TreeNodesModel root Root
+    """.split()
+)
+"""Node IDs and tags BehaviorTree.CPP 4.10 registers or reserves: user names must differ."""
+
+Callee = ir.LeafDecl | ir.Primitive | ir.Skill
+
+
+@dataclass
+class Scope:
+    """Every top-level name of a program, by kind."""
+
+    enums: dict[str, ir.EnumDecl] = field(default_factory=dict)
+    symbols: dict[str, ir.SymbolDecl] = field(default_factory=dict)
+    leaves: dict[str, ir.LeafDecl] = field(default_factory=dict)
+    definitions: dict[str, ir.Primitive | ir.Skill] = field(default_factory=dict)
+    aliases: dict[str, ir.Alias] = field(default_factory=dict)
+
+    def all_names(self) -> set[str]:
+        """Every declared top-level name."""
+        return {
+            *self.enums,
+            *self.symbols,
+            *self.leaves,
+            *self.definitions,
+            *self.aliases,
+        }
+
+    def callable_names(self) -> set[str]:
+        """Every name that can be called."""
+        return {*self.leaves, *self.definitions, *self.aliases}
+
+    def resolve_alias(self, name: str) -> str:
+        """Follow aliases to the name they stand for (cycles stop where they loop)."""
+        seen = set()
+        while name in self.aliases and name not in seen:
+            seen.add(name)
+            name = self.aliases[name].target
+        return name
+
+    def callee(self, name: str) -> Callee | None:
+        """The leaf or definition a call names, through aliases."""
+        target = self.resolve_alias(name)
+        return self.leaves.get(target) or self.definitions.get(target)
+
+
+def build_scope(program: ir.Program, sink: DiagnosticSink) -> Scope:
+    """Collect declarations, reporting duplicates and names reserved by BehaviorTree.CPP."""
+    scope = Scope()
+    first: dict[str, ir.Decl] = {}
+    for decl in program.decls():
+        if isinstance(decl, ir.Import):
+            continue
+        name = decl.name
+        if name in first:
+            prev = first[name]
+            sink.add(
+                E_DUPLICATE,
+                f"`{name}` is already defined",
+                decl.origin,
+                notes=[(f"`{name}` was first defined here", prev.origin)],
+            )
+            continue
+        first[name] = decl
+        if isinstance(decl, ir.LeafDecl | ir.Primitive | ir.Skill) and name in BTCPP_BUILTIN_IDS:
+            sink.add(
+                E_RESERVED,
+                f"`{name}` is the name of a BehaviorTree.CPP built-in node",
+                decl.origin,
+                hint=f"rename it, e.g. `{name}_`",
+            )
+        if isinstance(decl, ir.EnumDecl):
+            scope.enums[name] = decl
+        elif isinstance(decl, ir.SymbolDecl):
+            scope.symbols[name] = decl
+        elif isinstance(decl, ir.LeafDecl):
+            scope.leaves[name] = decl
+        elif isinstance(decl, ir.Primitive | ir.Skill):
+            scope.definitions[name] = decl
+        else:
+            scope.aliases[name] = decl
+    return scope
+
+
+def check_program(program: ir.Program, sink: DiagnosticSink) -> Scope:
+    """Check a whole program; diagnostics go to ``sink``. Returns the scope for later phases."""
+    scope = build_scope(program, sink)
+    checker = _Checker(scope, sink)
+    for alias in scope.aliases.values():
+        checker.check_alias(alias)
+    for enum in scope.enums.values():
+        checker.check_enum(enum)
+    for leaf in scope.leaves.values():
+        checker.check_params(leaf.params, leaf.name, warn_unused=False, used=set())
+    for defn in scope.definitions.values():
+        checker.check_definition(defn)
+    check_recursion(scope, sink)
+    return scope
+
+
+def call_graph(scope: Scope) -> nx.DiGraph:
+    """Definitions and leaves as nodes; an edge from each definition to everything it calls."""
+    graph = nx.DiGraph()
+    for name in scope.leaves:
+        graph.add_node(name)
+    for name, defn in scope.definitions.items():
+        graph.add_node(name)
+        for call in ir.calls_of(defn):
+            target = scope.resolve_alias(call.name)
+            if target in scope.definitions or target in scope.leaves:
+                graph.add_edge(name, target)
+    return graph
+
+
+def check_recursion(scope: Scope, sink: DiagnosticSink) -> None:
+    """Report every group of definitions that call each other in a cycle."""
+    graph = nx.DiGraph()
+    for name, defn in scope.definitions.items():
+        graph.add_node(name)
+        for call in ir.calls_of(defn):
+            target = scope.resolve_alias(call.name)
+            if target in scope.definitions:
+                graph.add_edge(name, target)
+    for component in sorted(nx.strongly_connected_components(graph), key=min):
+        members = sorted(component)
+        first = members[0]
+        if len(members) == 1 and not graph.has_edge(first, first):
+            continue
+        cycle = nx.find_cycle(graph.subgraph(members), source=first)
+        path = [edge[0] for edge in cycle] + [cycle[-1][1]]
+        defn = scope.definitions[first]
+        sink.add(
+            E_RECURSION,
+            f"`{first}` calls itself: {' → '.join(path)}",
+            defn.origin,
+            hint="behavior trees cannot recurse; use `until`, `retry` or `repeat` to loop",
+        )
+
+
+# --------------------------------------------------------------------------- types of values
+
+_NUMERIC = {"Int", "Float"}
+
+
+def accepts(expected: str, actual: str) -> bool:
+    """Whether a value of type ``actual`` may stand where ``expected`` is required."""
+    if expected == actual:
+        return True
+    if expected == "Location" and actual == "Object":
+        return True
+    return expected == "Float" and actual == "Int"
+
+
+def literal_type(value: bool | int | float | str) -> str:
+    """The language type of a literal value."""
+    if isinstance(value, bool):
+        return "Bool"
+    if isinstance(value, int):
+        return "Int"
+    if isinstance(value, float):
+        return "Float"
+    return "String"
+
+
+class _Checker:
+    def __init__(self, scope: Scope, sink: DiagnosticSink) -> None:
+        self.scope = scope
+        self.sink = sink
+        self.type_names = set(ir.BUILTIN_TYPES) | set(scope.enums)
+        # Per-definition state.
+        self.locals: dict[str, str] = {}
+        self.used: set[str] = set()
+        self.context = ""
+
+    # ---- declarations
+    def check_alias(self, alias: ir.Alias) -> None:
+        target = self.scope.resolve_alias(alias.name)
+        if target in self.scope.aliases:
+            self.sink.add(E_UNDEFINED, f"alias `{alias.name}` refers to itself", alias.origin)
+        elif target not in self.scope.leaves and target not in self.scope.definitions:
+            self.sink.add(
+                E_UNDEFINED,
+                f"alias `{alias.name}` refers to `{target}`, which is not defined",
+                alias.origin,
+                hint=suggest(target, self.scope.callable_names()),
+            )
+
+    def check_enum(self, enum: ir.EnumDecl) -> None:
+        seen: set[str] = set()
+        for member in enum.members:
+            if member in seen:
+                self.sink.add(E_DUPLICATE, f"enum `{enum.name}` lists `{member}` twice", enum.origin)
+            seen.add(member)
+        if not enum.members:
+            self.sink.add(E_EMPTY_BLOCK, f"enum `{enum.name}` has no members", enum.origin)
+
+    def check_params(
+        self, params: Iterable[ir.Param], owner: str, *, warn_unused: bool, used: set[str]
+    ) -> dict[str, str]:
+        types: dict[str, str] = {}
+        seen_default = False
+        for param in params:
+            if param.name in types:
+                self.sink.add(
+                    E_DUPLICATE, f"`{owner}` has two parameters named `{param.name}`", param.origin
+                )
+                continue
+            type_name = param.type.name
+            if type_name not in self.type_names:
+                self.sink.add(
+                    E_UNKNOWN_TYPE,
+                    f"unknown type `{type_name}`",
+                    param.type.origin,
+                    hint=suggest(type_name, self.type_names)
+                    or f"types are {', '.join(ir.BUILTIN_TYPES)} and declared enums",
+                )
+            types[param.name] = type_name
+            if param.default is not None:
+                seen_default = True
+                if type_name in self.type_names:
+                    self.check_value(param.default, type_name, f"default of `{param.name}`", {})
+            elif seen_default:
+                self.sink.add(
+                    E_MISSING_DEFAULT,
+                    f"parameter `{param.name}` has no default but follows one that has",
+                    param.origin,
+                )
+            if warn_unused and param.name not in used:
+                self.sink.add(
+                    W_UNUSED_PARAMETER,
+                    f"parameter `{param.name}` of `{owner}` is never used",
+                    param.origin,
+                )
+        return types
+
+    def check_definition(self, defn: ir.Primitive | ir.Skill) -> None:
+        self.locals = {p.name: p.type.name for p in defn.params}
+        self.used = set()
+        self.context = defn.name
+        if isinstance(defn, ir.Primitive):
+            if defn.requires is not None:
+                self.check_cond(defn.requires)
+            if defn.skip_when is not None:
+                self.check_cond(defn.skip_when)
+            if defn.do is None:
+                self.sink.add(
+                    E_EMPTY_BLOCK,
+                    f"primitive `{defn.name}` has no `do` clause",
+                    defn.origin,
+                    hint="a primitive runs one action: add `do action(...)`",
+                )
+            else:
+                self.check_call(defn.do)
+        else:
+            if not defn.body:
+                what = "task" if defn.is_task else "skill"
+                self.sink.add(
+                    E_EMPTY_BLOCK,
+                    f"{what} `{defn.name}` has no statements",
+                    defn.origin,
+                    hint="add a statement, or `succeed` for a skill that does nothing yet",
+                )
+            self.check_body(defn.body)
+        self.check_params(defn.params, defn.name, warn_unused=True, used=self.used)
+
+    # ---- statements
+    def check_body(self, body: ir.Body) -> None:
+        # Iterative over siblings; recursion only follows nesting, which the parser bounds.
+        for stmt in body:
+            self.check_stmt(stmt)
+
+    def check_stmt(self, stmt: ir.Stmt) -> None:
+        if isinstance(stmt, ir.Call):
+            self.check_call(stmt)
+            return
+        if isinstance(stmt, ir.Set):
+            value_type = self.value_type(stmt.value)
+            self.locals.setdefault(stmt.key, value_type or "String")
+            return
+        for cond in ir.conditions_of(stmt):
+            self.check_cond(cond)
+        for inner in ir.body_of(stmt):
+            if not inner:
+                self.sink.add(
+                    E_EMPTY_BLOCK,
+                    "this block has no statements",
+                    stmt.origin,
+                    hint="add a statement, or `succeed`",
+                )
+            self.check_body(inner)
+        self.check_counts(stmt)
+
+    def check_counts(self, stmt: ir.Stmt) -> None:
+        if isinstance(stmt, ir.Retry) and not (stmt.attempts >= 1 or stmt.attempts == -1):
+            self.sink.add(
+                E_BAD_COUNT,
+                f"retry({stmt.attempts}) must try at least once",
+                stmt.origin,
+                hint="use a positive number, or -1 to retry forever",
+            )
+        elif isinstance(stmt, ir.Repeat) and not (stmt.cycles >= 0 or stmt.cycles == -1):
+            self.sink.add(
+                E_BAD_COUNT,
+                f"repeat({stmt.cycles}) is not a number of cycles",
+                stmt.origin,
+                hint="use 0 or more, or -1 to repeat forever",
+            )
+        elif isinstance(stmt, ir.Timeout) and stmt.msec <= 0:
+            self.sink.add(
+                E_BAD_COUNT,
+                f"timeout({stmt.msec}) must be a positive number of milliseconds",
+                stmt.origin,
+            )
+        elif isinstance(stmt, ir.Until) and stmt.max is not None and stmt.max < 1:
+            self.sink.add(E_BAD_COUNT, "`until … max N` needs N of at least 1", stmt.origin)
+        elif isinstance(stmt, ir.Parallel):
+            n = len(stmt.body)
+            for label, value in (("success", stmt.success), ("failure", stmt.failure)):
+                if value is None:
+                    continue
+                effective = value if value >= 0 else n + value + 1
+                if value == 0 or not 1 <= effective <= n:
+                    self.sink.add(
+                        E_BAD_COUNT,
+                        f"parallel {label}={value} is impossible with {n} "
+                        f"statement{'s' if n != 1 else ''}",
+                        stmt.origin,
+                        hint=f"use 1..{n}, or a negative count from the end (-1 = all)",
+                    )
+
+    # ---- conditions
+    def check_cond(self, cond: ir.Cond) -> None:
+        stack: list[ir.Cond] = [cond]
+        while stack:
+            item = stack.pop()
+            if isinstance(item, ir.Call):
+                self.check_condition_call(item)
+            elif isinstance(item, ir.Not):
+                stack.append(item.operand)
+            elif isinstance(item, ir.And | ir.Or):
+                stack.extend(item.operands)
+
+    def check_condition_call(self, call: ir.Call) -> None:
+        callee = self.scope.callee(call.name)
+        if callee is None:
+            self.report_undefined_callee(call)
+            return
+        if not (isinstance(callee, ir.LeafDecl) and callee.kind == "condition"):
+            kind = _kind_word(callee)
+            self.sink.add(
+                E_NOT_CONDITION,
+                f"`{call.name}` is {kind}, not a condition",
+                call.origin,
+                hint="only declared conditions can be tested; run it as a statement instead",
+            )
+        self.check_arguments(call, callee)
+
+    # ---- calls
+    def report_undefined_callee(self, call: ir.Call) -> None:
+        if call.name in self.scope.symbols or call.name in self.scope.enums:
+            self.sink.add(E_NOT_CALLABLE, f"`{call.name}` is not a skill or a leaf", call.origin)
+            return
+        self.sink.add(
+            E_UNDEFINED,
+            f"`{call.name}` is not defined",
+            call.origin,
+            hint=suggest(call.name, self.scope.callable_names()),
+        )
+
+    def check_call(self, call: ir.Call) -> None:
+        callee = self.scope.callee(call.name)
+        if callee is None:
+            self.report_undefined_callee(call)
+            # Still check argument names so misspelt symbols are reported too.
+            for arg in call.args:
+                self.value_type(arg.value)
+            return
+        self.check_arguments(call, callee)
+
+    def check_arguments(self, call: ir.Call, callee: Callee) -> None:
+        params = callee.params
+        by_name = {p.name: p for p in params}
+        given: dict[str, ir.Arg] = {}
+        seen_keyword = False
+        positional = 0
+        for arg in call.args:
+            if arg.keyword is None:
+                if seen_keyword:
+                    self.sink.add(
+                        E_POSITIONAL_AFTER_KEYWORD,
+                        "a positional argument cannot follow a keyword argument",
+                        arg.origin,
+                    )
+                    self.value_type(arg.value)
+                    continue
+                if positional >= len(params):
+                    self.sink.add(
+                        E_ARITY,
+                        f"`{call.name}` takes {_count(len(params), 'argument')}, "
+                        f"but {sum(1 for a in call.args if a.keyword is None)} "
+                        "positional were given",
+                        arg.origin,
+                        hint=_signature_hint(callee),
+                    )
+                    self.value_type(arg.value)
+                    break
+                param = params[positional]
+                positional += 1
+            else:
+                seen_keyword = True
+                param_or_none = by_name.get(arg.keyword)
+                if param_or_none is None:
+                    self.sink.add(
+                        E_UNKNOWN_KEYWORD,
+                        f"`{call.name}` has no parameter `{arg.keyword}`",
+                        arg.origin,
+                        hint=suggest(arg.keyword, by_name) or _signature_hint(callee),
+                    )
+                    self.value_type(arg.value)
+                    continue
+                param = param_or_none
+            if param.name in given:
+                self.sink.add(
+                    E_DUPLICATE_ARGUMENT,
+                    f"`{param.name}` is given twice in the call of `{call.name}`",
+                    arg.origin,
+                )
+                continue
+            given[param.name] = arg
+            self.check_value(arg.value, param.type.name, f"`{param.name}`", {})
+        missing = [p.name for p in params if p.default is None and p.name not in given]
+        if missing:
+            names = ", ".join(f"`{m}`" for m in missing)
+            self.sink.add(
+                E_ARITY,
+                f"the call of `{call.name}` is missing {names}",
+                call.origin,
+                hint=_signature_hint(callee),
+            )
+
+    # ---- values
+    def value_type(self, value: ir.Value) -> str | None:
+        """The type of a value in the current definition, or None after reporting it unknown."""
+        if isinstance(value, ir.Literal):
+            return literal_type(value.value)
+        name = value.id
+        if name in self.locals:
+            self.used.add(name)
+            return self.locals[name]
+        symbol = self.scope.symbols.get(name)
+        if symbol is not None:
+            return "Object" if symbol.kind == "object" else "Location"
+        owners = [e.name for e in self.scope.enums.values() if name in e.members]
+        if len(owners) == 1:
+            return owners[0]
+        if owners:
+            return None  # ambiguous without an expected type; caller resolves it
+        if name in self.scope.callable_names() or name in self.scope.enums:
+            self.sink.add(
+                E_NOT_VALUE,
+                f"`{name}` is {_kind_word_for(self.scope, name)}, not a value",
+                value.origin,
+            )
+            return None
+        candidates = {*self.locals, *self.scope.symbols}
+        for enum in self.scope.enums.values():
+            candidates.update(enum.members)
+        self.sink.add(
+            E_UNDEFINED,
+            f"`{name}` is not defined",
+            value.origin,
+            hint=suggest(name, candidates) or "world symbols are declared with `object` or `location`",
+        )
+        return None
+
+    def check_value(
+        self, value: ir.Value, expected: str, what: str, _cache: dict[str, str]
+    ) -> None:
+        enum = self.scope.enums.get(expected)
+        if enum is not None and isinstance(value, ir.Name) and value.id not in self.locals:
+            if value.id in enum.members:
+                return
+            if value.id not in self.scope.symbols:
+                self.sink.add(
+                    E_ENUM_MEMBER,
+                    f"`{value.id}` is not a member of `{expected}`",
+                    value.origin,
+                    hint=suggest(value.id, enum.members)
+                    or f"`{expected}` is one of {', '.join(enum.members)}",
+                )
+                return
+        actual = self.value_type(value)
+        if actual is None:
+            return
+        if not accepts(expected, actual):
+            shown = value.id if isinstance(value, ir.Name) else _literal_text(value.value)
+            hint = None
+            if expected in ("Object", "Location") and actual == "String":
+                hint = "world symbols are bare names: write `sim_card`, not `\"sim_card\"`"
+            elif expected == "Object" and actual == "Location":
+                hint = "a location cannot be picked up; pass an `object`"
+            self.sink.add(
+                E_TYPE,
+                f"{what} expects {_article(expected)}, but `{shown}` is {_article(actual)}",
+                value.origin,
+                hint=hint,
+            )
+
+
+def _literal_text(value: bool | int | float | str) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return f'"{value}"'
+    return repr(value)
+
+
+def _article(type_name: str) -> str:
+    return f"an {type_name}" if type_name[:1] in "AEIOU" else f"a {type_name}"
+
+
+def _count(n: int, word: str) -> str:
+    return f"{n} {word}{'' if n == 1 else 's'}"
+
+
+def _kind_word(callee: Callee) -> str:
+    if isinstance(callee, ir.LeafDecl):
+        return "an action" if callee.kind == "action" else "a condition"
+    if isinstance(callee, ir.Primitive):
+        return "a primitive"
+    return "a task" if callee.is_task else "a skill"
+
+
+def _kind_word_for(scope: Scope, name: str) -> str:
+    if name in scope.enums:
+        return "an enum"
+    if name in scope.aliases:
+        return "an alias"
+    callee = scope.callee(name)
+    return _kind_word(callee) if callee is not None else "a name"
+
+
+def signature(callee: Callee) -> str:
+    """A callee's signature as source text: ``move(direction: Direction, distance: Float = 0.02)``."""
+    parts = []
+    for p in callee.params:
+        text = f"{p.name}: {p.type.name}"
+        if p.default is not None:
+            d = p.default
+            text += " = " + (d.id if isinstance(d, ir.Name) else _literal_text(d.value))
+        parts.append(text)
+    return f"{callee.name}({', '.join(parts)})"
+
+
+def _signature_hint(callee: Callee) -> str:
+    return f"the signature is `{signature(callee)}`"
