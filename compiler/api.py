@@ -12,6 +12,7 @@ from pathlib import Path
 from . import ir
 from .diagnostics import E_MAIN, E_NESTING, W_EMPTY_LIBRARY, DiagnosticSink
 from .frontends.loader import load_program, program_from_text
+from .frontends.source import no_cyclic_gc
 from .typecheck import Scope, check_program, suggest
 
 
@@ -41,6 +42,7 @@ class CompileResult(Result):
     main: str | None = None
 
 
+@no_cyclic_gc()
 def check_path(path: Path) -> Result:
     """Parse and check a file and its imports."""
     result = Result()
@@ -53,6 +55,7 @@ def check_path(path: Path) -> Result:
     return result
 
 
+@no_cyclic_gc()
 def check_text(text: str, shown: str = "<input>", base_dir: Path | None = None) -> Result:
     """Parse and check source text (imports resolve from ``base_dir``)."""
     result = Result()
@@ -95,6 +98,7 @@ def choose_main(program: ir.Program, scope: Scope, main: str | None, sink: Diagn
     return None
 
 
+@no_cyclic_gc()
 def compile_program(result: CompileResult, main: str | None) -> CompileResult:
     """Lower a checked program to XML inside ``result``."""
     from .backends.btcpp_xml import emit_xml
@@ -112,6 +116,7 @@ def compile_program(result: CompileResult, main: str | None) -> CompileResult:
     return result
 
 
+@no_cyclic_gc()
 def compile_path(path: Path, main: str | None = None) -> CompileResult:
     """Compile a `.skill` file to BehaviorTree.CPP v4 XML text."""
     checked = check_path(path)
@@ -119,6 +124,7 @@ def compile_path(path: Path, main: str | None = None) -> CompileResult:
     return compile_program(result, main)
 
 
+@no_cyclic_gc()
 def compile_text(text: str, main: str | None = None, shown: str = "<input>", base_dir: Path | None = None) -> CompileResult:
     """Compile source text to XML text."""
     checked = check_text(text, shown, base_dir)

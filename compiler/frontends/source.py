@@ -9,13 +9,15 @@ to the caller.
 from __future__ import annotations
 
 import ast
+import contextlib
 import functools
+import gc
+from collections.abc import Iterator
 from importlib import resources
 from typing import Any
 
-from lark import Lark, Token, Transformer, v_args
+from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
-from lark.tree import Meta
 
 from .. import ir
 from ..backends.skill_source import Comment
@@ -24,7 +26,6 @@ from ..diagnostics import (
     E_MISPLACED_DESCRIPTION,
     E_NESTING,
     E_SYNTAX,
-    E_TOO_LARGE,
     DiagnosticSink,
 )
 
@@ -40,17 +41,23 @@ _seen_comments: list[Token] = []
 
 
 @functools.cache
-def parser() -> Lark:
-    """The LALR parser for the skill language, built once."""
+def _parser_and_transformer() -> tuple[Lark, _ToIR]:
     text = resources.files("skillc.grammar").joinpath("skill.lark").read_text(encoding="utf-8")
-    return Lark(
+    transformer = _ToIR()
+    lark = Lark(
         text,
         parser="lalr",
         lexer="contextual",
-        propagate_positions=True,
+        transformer=transformer,
         cache=False,
         lexer_callbacks={"COMMENT": _seen_comments.append},
     )
+    return lark, transformer
+
+
+def parser() -> Lark:
+    """The LALR parser for the skill language, built once; it returns IR declarations."""
+    return _parser_and_transformer()[0]
 
 
 def parse_with_comments(text: str, path: str, sink: DiagnosticSink) -> tuple[ir.Module | None, list[Comment]]:
@@ -131,17 +138,35 @@ def parse_module(text: str, path: str, sink: DiagnosticSink) -> ir.Module | None
         )
         return None
     _seen_comments.clear()
+    lark, transformer = _parser_and_transformer()
+    transformer.reset(path, sink)
     try:
-        tree = parser().parse(text)
+        with no_cyclic_gc():
+            decls = lark.parse(text)
     except UnexpectedInput as err:
         _report_syntax(err, text, path, sink)
         return None
-    try:
-        decls = _ToIR(path, sink).transform(tree)
     except RecursionError:
         sink.add(E_NESTING, "the expression is nested too deeply", ir.Origin(path, 1, 1))
         return None
     return ir.Module(path, tuple(decls), origin=ir.Origin(path, 1, 1))
+
+
+@contextlib.contextmanager
+def no_cyclic_gc() -> Iterator[None]:
+    """Pause the cyclic garbage collector while building large acyclic structures.
+
+    Parsing allocates hundreds of thousands of small objects that never form
+    cycles; the collector would scan them again and again, making big files
+    cost quadratic time (mypy tunes its thresholds for the same reason).
+    """
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
 
 
 def _report_syntax(err: UnexpectedInput, text: str, path: str, sink: DiagnosticSink) -> None:
@@ -215,32 +240,51 @@ def _unquote(token: str) -> str:
     return value
 
 
-@v_args(meta=True)
-class _ToIR(Transformer[Token, list[ir.Decl]]):
-    """Grammar rules → IR nodes (method names are rule names)."""
+class _Block:
+    """A braced statement list and its closing brace (for the enclosing statement's span)."""
 
-    def __init__(self, path: str, sink: DiagnosticSink) -> None:
+    __slots__ = ("end", "stmts")
+
+    def __init__(self, stmts: list[Any], end: Token) -> None:
+        self.stmts = stmts
+        self.end = end
+
+
+class _ToIR(Transformer[Token, list[ir.Decl]]):
+    """Grammar rules → IR nodes (method names are rule names).
+
+    It runs inside the LALR parser (``Lark(transformer=…)``), so no parse tree
+    is built; positions come from the named keyword tokens the grammar keeps.
+    One instance serves every parse: ``reset`` points it at the next file.
+    """
+
+    def __init__(self) -> None:
         super().__init__(visit_tokens=False)
+        self.path = "<input>"
+        self.sink = DiagnosticSink()
+
+    def reset(self, path: str, sink: DiagnosticSink) -> None:
+        """Aim the transformer at the next file and its diagnostics."""
         self.path = path
         self.sink = sink
 
     # ---- positions
-    def _o(self, meta: Meta) -> ir.Origin:
-        if getattr(meta, "empty", True):
-            return ir.Origin(self.path)
-        return ir.Origin(self.path, meta.line, meta.column, meta.end_line, meta.end_column)
-
     def _t(self, tok: Token) -> ir.Origin:
+        return ir.Origin(self.path, tok.line or 0, tok.column or 0, tok.end_line or 0, tok.end_column or 0)
+
+    def _span(self, first: Token, last: Token) -> ir.Origin:
         return ir.Origin(
-            self.path,
-            tok.line or 0,
-            tok.column or 0,
-            tok.end_line or 0,
-            tok.end_column or 0,
+            self.path, first.line or 0, first.column or 0, last.end_line or 0, last.end_column or 0
         )
 
+    def _join(self, first: ir.Origin, last: ir.Origin) -> ir.Origin:
+        return ir.Origin(self.path, first.line, first.col, last.end_line, last.end_col)
+
+    def _stmt_span(self, keyword: Token, block: _Block) -> ir.Origin:
+        return self._span(keyword, block.end)
+
     # ---- top level
-    def start(self, meta: Meta, items: list[Any]) -> list[ir.Decl]:
+    def start(self, items: list[Any]) -> list[ir.Decl]:
         decls: list[ir.Decl] = []
         for item in items:
             if isinstance(item, list):
@@ -249,22 +293,22 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
                 decls.append(item)
         return decls
 
-    def import_decl(self, meta: Meta, c: list[Any]) -> ir.Import:
-        return ir.Import(_unquote(c[0]), origin=self._o(meta))
+    def import_decl(self, c: list[Any]) -> ir.Import:
+        return ir.Import(_unquote(c[1]), origin=self._span(c[0], c[1]))
 
-    def enum_decl(self, meta: Meta, c: list[Any]) -> ir.EnumDecl:
+    def enum_decl(self, c: list[Any]) -> ir.EnumDecl:
         members = tuple(str(t) for t in c[1]) if c[1] is not None else ()
         return ir.EnumDecl(str(c[0]), members, origin=self._t(c[0]))
 
-    def name_list(self, meta: Meta, c: list[Token]) -> list[Token]:
+    def name_list(self, c: list[Token]) -> list[Token]:
         return list(c)
 
-    def symbol_decl(self, meta: Meta, c: list[Any]) -> list[ir.SymbolDecl]:
+    def symbol_decl(self, c: list[Any]) -> list[ir.SymbolDecl]:
         kind = str(c[0])
         assert kind in ("object", "location")
         return [ir.SymbolDecl(kind, str(t), origin=self._t(t)) for t in c[1]]  # type: ignore[arg-type]
 
-    def leaf_decl(self, meta: Meta, c: list[Any]) -> ir.LeafDecl:
+    def leaf_decl(self, c: list[Any]) -> ir.LeafDecl:
         kind, name, params, desc = c
         return ir.LeafDecl(
             str(kind),  # type: ignore[arg-type]
@@ -274,13 +318,13 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
             origin=self._t(name),
         )
 
-    def alias_decl(self, meta: Meta, c: list[Token]) -> ir.Alias:
+    def alias_decl(self, c: list[Token]) -> ir.Alias:
         return ir.Alias(str(c[0]), str(c[1]), origin=self._t(c[0]))
 
-    def params(self, meta: Meta, c: list[ir.Param]) -> list[ir.Param]:
+    def params(self, c: list[ir.Param]) -> list[ir.Param]:
         return list(c)
 
-    def param(self, meta: Meta, c: list[Any]) -> ir.Param:
+    def param(self, c: list[Any]) -> ir.Param:
         name, type_tok, default = c
         return ir.Param(
             str(name),
@@ -290,7 +334,7 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
         )
 
     # ---- primitives
-    def primitive_decl(self, meta: Meta, c: list[Any]) -> ir.Primitive:
+    def primitive_decl(self, c: list[Any]) -> ir.Primitive:
         name, params, *parts = c
         requires = skip = do = None
         description = None
@@ -323,24 +367,24 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
             str(name), tuple(params or ()), requires, skip, do, description, origin=self._t(name)
         )
 
-    def prim_description(self, meta: Meta, c: list[Any]) -> tuple[str, Any, ir.Origin]:
+    def prim_description(self, c: list[Any]) -> tuple[str, Any, ir.Origin]:
         return ("description", _unquote(c[0]), self._t(c[0]))
 
-    def requires(self, meta: Meta, c: list[Any]) -> tuple[str, Any, ir.Origin]:
-        return ("requires", c[0], self._o(meta))
+    def requires(self, c: list[Any]) -> tuple[str, Any, ir.Origin]:
+        return ("requires", c[1], self._join(self._t(c[0]), c[1].origin))
 
-    def skip_when(self, meta: Meta, c: list[Any]) -> tuple[str, Any, ir.Origin]:
-        return ("skip_when", c[0], self._o(meta))
+    def skip_when(self, c: list[Any]) -> tuple[str, Any, ir.Origin]:
+        return ("skip_when", c[1], self._join(self._t(c[0]), c[1].origin))
 
-    def do_clause(self, meta: Meta, c: list[Any]) -> tuple[str, Any, ir.Origin]:
-        return ("do", c[0], self._o(meta))
+    def do_clause(self, c: list[Any]) -> tuple[str, Any, ir.Origin]:
+        return ("do", c[1], self._join(self._t(c[0]), c[1].origin))
 
     # ---- skills and tasks
-    def _skill(self, meta: Meta, c: list[Any], is_task: bool) -> ir.Skill:
-        name, params, body = c
+    def _skill(self, c: list[Any], is_task: bool) -> ir.Skill:
+        name, params, block = c
         description = None
         stmts: list[ir.Stmt] = []
-        for index, stmt in enumerate(body):
+        for index, stmt in enumerate(block.stmts):
             if isinstance(stmt, _Description):
                 if index == 0:
                     description = stmt.text
@@ -356,49 +400,49 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
             str(name), tuple(params or ()), tuple(stmts), description, is_task, origin=self._t(name)
         )
 
-    def skill_decl(self, meta: Meta, c: list[Any]) -> ir.Skill:
-        return self._skill(meta, c, is_task=False)
+    def skill_decl(self, c: list[Any]) -> ir.Skill:
+        return self._skill(c, is_task=False)
 
-    def task_decl(self, meta: Meta, c: list[Any]) -> ir.Skill:
-        return self._skill(meta, c, is_task=True)
+    def task_decl(self, c: list[Any]) -> ir.Skill:
+        return self._skill(c, is_task=True)
 
-    def block(self, meta: Meta, c: list[Any]) -> list[Any]:
-        return [s for s in c if not isinstance(s, Token)]
+    def block(self, c: list[Any]) -> _Block:
+        return _Block([s for s in c[:-1] if not isinstance(s, Token)], c[-1])
 
-    def _body(self, block: list[Any]) -> ir.Body:
-        for stmt in block:
+    def _body(self, block: _Block) -> ir.Body:
+        for stmt in block.stmts:
             if isinstance(stmt, _Description):
                 self.sink.add(
                     E_MISPLACED_DESCRIPTION,
                     "a string can only be the first statement of a skill (its description)",
                     stmt.origin,
                 )
-        return tuple(s for s in block if not isinstance(s, _Description))
+        return tuple(s for s in block.stmts if not isinstance(s, _Description))
 
     # ---- statements
-    def description(self, meta: Meta, c: list[Token]) -> _Description:
+    def description(self, c: list[Token]) -> _Description:
         return _Description(_unquote(c[0]), self._t(c[0]))
 
-    def check(self, meta: Meta, c: list[Any]) -> ir.Check:
-        return ir.Check(c[0], origin=self._o(meta))
+    def check(self, c: list[Any]) -> ir.Check:
+        return ir.Check(c[1], origin=self._join(self._t(c[0]), c[1].origin))
 
-    def sequence(self, meta: Meta, c: list[Any]) -> ir.Sequence:
-        return ir.Sequence(self._body(c[0]), origin=self._o(meta))
+    def sequence(self, c: list[Any]) -> ir.Sequence:
+        return ir.Sequence(self._body(c[1]), origin=self._stmt_span(c[0], c[1]))
 
-    def memory_sequence(self, meta: Meta, c: list[Any]) -> ir.MemorySequence:
-        return ir.MemorySequence(self._body(c[0]), origin=self._o(meta))
+    def memory_sequence(self, c: list[Any]) -> ir.MemorySequence:
+        return ir.MemorySequence(self._body(c[1]), origin=self._stmt_span(c[0], c[1]))
 
-    def fallback(self, meta: Meta, c: list[Any]) -> ir.Fallback:
-        return ir.Fallback(self._body(c[0]), origin=self._o(meta))
+    def fallback(self, c: list[Any]) -> ir.Fallback:
+        return ir.Fallback(self._body(c[1]), origin=self._stmt_span(c[0], c[1]))
 
-    def reactive(self, meta: Meta, c: list[Any]) -> ir.ReactiveSequence:
-        return ir.ReactiveSequence(self._body(c[0]), origin=self._o(meta))
+    def reactive(self, c: list[Any]) -> ir.ReactiveSequence:
+        return ir.ReactiveSequence(self._body(c[1]), origin=self._stmt_span(c[0], c[1]))
 
-    def reactive_fallback(self, meta: Meta, c: list[Any]) -> ir.ReactiveFallback:
-        return ir.ReactiveFallback(self._body(c[0]), origin=self._o(meta))
+    def reactive_fallback(self, c: list[Any]) -> ir.ReactiveFallback:
+        return ir.ReactiveFallback(self._body(c[1]), origin=self._stmt_span(c[0], c[1]))
 
-    def parallel(self, meta: Meta, c: list[Any]) -> ir.Parallel:
-        kwargs, body = c
+    def parallel(self, c: list[Any]) -> ir.Parallel:
+        keyword, kwargs, body = c
         counts: dict[str, int] = {}
         for key, value, origin in kwargs or ():
             if key not in ("success", "failure"):
@@ -412,137 +456,148 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
             else:
                 counts[key] = value
         return ir.Parallel(
-            self._body(body), counts.get("success"), counts.get("failure"), origin=self._o(meta)
+            self._body(body),
+            counts.get("success"),
+            counts.get("failure"),
+            origin=self._stmt_span(keyword, body),
         )
 
-    def kwargs(self, meta: Meta, c: list[Any]) -> list[Any]:
+    def kwargs(self, c: list[Any]) -> list[Any]:
         return list(c)
 
-    def kwarg(self, meta: Meta, c: list[Any]) -> tuple[str, int, ir.Origin]:
+    def kwarg(self, c: list[Any]) -> tuple[str, int, ir.Origin]:
         return (str(c[0]), c[1], self._t(c[0]))
 
-    def signed_int(self, meta: Meta, c: list[Token]) -> int:
+    def signed_int(self, c: list[Token]) -> int:
         return int(c[0])
 
-    def if_stmt(self, meta: Meta, c: list[Any]) -> ir.If:
-        cond, then, orelse = c
+    def if_stmt(self, c: list[Any]) -> ir.If:
+        keyword, cond, then, orelse = c
+        end = then.end
         if isinstance(orelse, ir.If):
             orelse_body: ir.Body | None = (orelse,)
+            span = self._join(self._t(keyword), orelse.origin)
         elif orelse is None:
             orelse_body = None
+            span = self._span(keyword, end)
         else:
             orelse_body = self._body(orelse)
-        return ir.If(cond, self._body(then), orelse_body, origin=self._o(meta))
+            span = self._span(keyword, orelse.end)
+        return ir.If(cond, self._body(then), orelse_body, origin=span)
 
-    def while_stmt(self, meta: Meta, c: list[Any]) -> ir.While:
-        cond, body, orelse = c
+    def while_stmt(self, c: list[Any]) -> ir.While:
+        keyword, cond, body, orelse = c
+        last = orelse if orelse is not None else body
         return ir.While(
             cond,
             self._body(body),
             self._body(orelse) if orelse is not None else None,
-            origin=self._o(meta),
+            origin=self._span(keyword, last.end),
         )
 
-    def until(self, meta: Meta, c: list[Any]) -> ir.Until:
-        cond, max_tok, body = c
+    def until(self, c: list[Any]) -> ir.Until:
+        keyword, cond, max_tok, body = c
         return ir.Until(
             cond,
             self._body(body),
             int(max_tok) if max_tok is not None else None,
-            origin=self._o(meta),
+            origin=self._stmt_span(keyword, body),
         )
 
-    def retry(self, meta: Meta, c: list[Any]) -> ir.Retry:
-        return ir.Retry(c[0], self._body(c[1]), origin=self._o(meta))
+    def retry(self, c: list[Any]) -> ir.Retry:
+        return ir.Retry(c[1], self._body(c[2]), origin=self._stmt_span(c[0], c[2]))
 
-    def repeat(self, meta: Meta, c: list[Any]) -> ir.Repeat:
-        return ir.Repeat(c[0], self._body(c[1]), origin=self._o(meta))
+    def repeat(self, c: list[Any]) -> ir.Repeat:
+        return ir.Repeat(c[1], self._body(c[2]), origin=self._stmt_span(c[0], c[2]))
 
-    def timeout(self, meta: Meta, c: list[Any]) -> ir.Timeout:
-        return ir.Timeout(c[0], self._body(c[1]), origin=self._o(meta))
+    def timeout(self, c: list[Any]) -> ir.Timeout:
+        return ir.Timeout(c[1], self._body(c[2]), origin=self._stmt_span(c[0], c[2]))
 
-    def invert(self, meta: Meta, c: list[Any]) -> ir.Invert:
-        return ir.Invert(self._body(c[0]), origin=self._o(meta))
+    def invert(self, c: list[Any]) -> ir.Invert:
+        return ir.Invert(self._body(c[1]), origin=self._stmt_span(c[0], c[1]))
 
-    def force_success(self, meta: Meta, c: list[Any]) -> ir.ForceSuccess:
-        return ir.ForceSuccess(self._body(c[0]), origin=self._o(meta))
+    def force_success(self, c: list[Any]) -> ir.ForceSuccess:
+        return ir.ForceSuccess(self._body(c[1]), origin=self._stmt_span(c[0], c[1]))
 
-    def force_failure(self, meta: Meta, c: list[Any]) -> ir.ForceFailure:
-        return ir.ForceFailure(self._body(c[0]), origin=self._o(meta))
+    def force_failure(self, c: list[Any]) -> ir.ForceFailure:
+        return ir.ForceFailure(self._body(c[1]), origin=self._stmt_span(c[0], c[1]))
 
-    def keep_running(self, meta: Meta, c: list[Any]) -> ir.KeepRunning:
-        return ir.KeepRunning(self._body(c[0]), origin=self._o(meta))
+    def keep_running(self, c: list[Any]) -> ir.KeepRunning:
+        return ir.KeepRunning(self._body(c[1]), origin=self._stmt_span(c[0], c[1]))
 
-    def set_stmt(self, meta: Meta, c: list[Any]) -> ir.Set:
-        return ir.Set(str(c[0]), c[1], origin=self._o(meta))
+    def set_stmt(self, c: list[Any]) -> ir.Set:
+        return ir.Set(str(c[1]), c[2], origin=self._join(self._t(c[0]), c[2].origin))
 
-    def succeed(self, meta: Meta, c: list[Any]) -> ir.Succeed:
-        return ir.Succeed(origin=self._o(meta))
+    def succeed(self, c: list[Any]) -> ir.Succeed:
+        return ir.Succeed(origin=self._t(c[0]))
 
-    def fail(self, meta: Meta, c: list[Any]) -> ir.Fail:
-        return ir.Fail(origin=self._o(meta))
+    def fail(self, c: list[Any]) -> ir.Fail:
+        return ir.Fail(origin=self._t(c[0]))
 
     # ---- calls and values
-    def call(self, meta: Meta, c: list[Any]) -> ir.Call:
+    def call(self, c: list[Any]) -> ir.Call:
         name, args = c
         return ir.Call(str(name), tuple(args or ()), origin=self._t(name))
 
-    def args(self, meta: Meta, c: list[ir.Arg]) -> list[ir.Arg]:
+    def args(self, c: list[ir.Arg]) -> list[ir.Arg]:
         return list(c)
 
-    def arg(self, meta: Meta, c: list[Any]) -> ir.Arg:
+    def arg(self, c: list[Any]) -> ir.Arg:
         value = c[0]
         return ir.Arg(value, None, origin=value.origin)
 
-    def keyword_arg(self, meta: Meta, c: list[Any]) -> ir.Arg:
-        return ir.Arg(c[1], str(c[0]), origin=self._o(meta))
+    def keyword_arg(self, c: list[Any]) -> ir.Arg:
+        return ir.Arg(c[1], str(c[0]), origin=self._join(self._t(c[0]), c[1].origin))
 
-    def name(self, meta: Meta, c: list[Token]) -> ir.Name:
+    def name(self, c: list[Token]) -> ir.Name:
         return ir.Name(str(c[0]), origin=self._t(c[0]))
 
-    def string(self, meta: Meta, c: list[Token]) -> ir.Literal:
+    def string(self, c: list[Token]) -> ir.Literal:
         return ir.Literal(_unquote(c[0]), origin=self._t(c[0]))
 
-    def number(self, meta: Meta, c: list[Token]) -> ir.Literal:
+    def number(self, c: list[Token]) -> ir.Literal:
         text = str(c[0])
-        value: int | float = (
-            float(text) if any(ch in text for ch in ".eE") else int(text)
-        )
+        value: int | float = float(text) if any(ch in text for ch in ".eE") else int(text)
         return ir.Literal(value, origin=self._t(c[0]))
 
-    def true(self, meta: Meta, c: list[Any]) -> ir.Literal:
-        return ir.Literal(True, origin=self._o(meta))
+    def true(self, c: list[Token]) -> ir.Literal:
+        return ir.Literal(True, origin=self._t(c[0]))
 
-    def false(self, meta: Meta, c: list[Any]) -> ir.Literal:
-        return ir.Literal(False, origin=self._o(meta))
+    def false(self, c: list[Token]) -> ir.Literal:
+        return ir.Literal(False, origin=self._t(c[0]))
 
     # ---- conditions
-    def paren(self, meta: Meta, c: list[Any]) -> ir.Cond:
+    def paren(self, c: list[Any]) -> ir.Cond:
         # Marked so that `(a and b) and c` keeps its nesting instead of flattening.
-        inner = c[0]
+        inner = c[1]
         if isinstance(inner, ir.And | ir.Or):
-            o = inner.origin
-            return type(inner)(inner.operands, origin=ir.Origin(o.source, o.line, o.col, o.end_line, o.end_col, o.kind, "paren"))
+            span = self._span(c[0], c[2])
+            return type(inner)(
+                inner.operands,
+                origin=ir.Origin(span.source, span.line, span.col, span.end_line, span.end_col, "source", "paren"),
+            )
         return inner  # type: ignore[no-any-return]
 
-    def or_(self, meta: Meta, c: list[Any]) -> ir.Or:
+    def or_(self, c: list[Any]) -> ir.Or:
         left, right = c
-        ops = (*left.operands, right) if isinstance(left, ir.Or) and left.origin.detail != "paren" else (left, right)
-        return ir.Or(ops, origin=self._o(meta))
+        flat = isinstance(left, ir.Or) and left.origin.detail != "paren"
+        ops = (*left.operands, right) if flat else (left, right)
+        return ir.Or(ops, origin=self._join(left.origin, right.origin))
 
-    def and_(self, meta: Meta, c: list[Any]) -> ir.And:
+    def and_(self, c: list[Any]) -> ir.And:
         left, right = c
-        ops = (*left.operands, right) if isinstance(left, ir.And) and left.origin.detail != "paren" else (left, right)
-        return ir.And(ops, origin=self._o(meta))
+        flat = isinstance(left, ir.And) and left.origin.detail != "paren"
+        ops = (*left.operands, right) if flat else (left, right)
+        return ir.And(ops, origin=self._join(left.origin, right.origin))
 
-    def not_(self, meta: Meta, c: list[Any]) -> ir.Not:
-        return ir.Not(c[0], origin=self._o(meta))
+    def not_(self, c: list[Any]) -> ir.Not:
+        return ir.Not(c[1], origin=self._join(self._t(c[0]), c[1].origin))
 
-    def const_true(self, meta: Meta, c: list[Any]) -> ir.Const:
-        return ir.Const(True, origin=self._o(meta))
+    def const_true(self, c: list[Token]) -> ir.Const:
+        return ir.Const(True, origin=self._t(c[0]))
 
-    def const_false(self, meta: Meta, c: list[Any]) -> ir.Const:
-        return ir.Const(False, origin=self._o(meta))
+    def const_false(self, c: list[Token]) -> ir.Const:
+        return ir.Const(False, origin=self._t(c[0]))
 
 
 _CLAUSE_WORDS = {
