@@ -10,10 +10,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import ir
-from .diagnostics import E_MAIN, E_NESTING, W_EMPTY_LIBRARY, DiagnosticSink
+from .diagnostics import E_MAIN, E_NESTING, W_EMPTY_LIBRARY, DiagnosticSink, suggest
 from .frontends.loader import load_program, program_from_text
 from .frontends.source import no_cyclic_gc
-from .typecheck import Scope, check_program, suggest
+from .typecheck import Scope, check_program
 
 
 @dataclass
@@ -68,7 +68,9 @@ def check_text(text: str, shown: str = "<input>", base_dir: Path | None = None) 
     return result
 
 
-def choose_main(program: ir.Program, scope: Scope, main: str | None, sink: DiagnosticSink) -> str | None:
+def choose_main(
+    program: ir.Program, scope: Scope, main: str | None, sink: DiagnosticSink
+) -> str | None:
     """The tree to execute: ``--main``, else the root file's only task (None for a library)."""
     root_defs = [d for d in program.root_module.decls if isinstance(d, ir.Primitive | ir.Skill)]
     if main is not None:
@@ -94,7 +96,9 @@ def choose_main(program: ir.Program, scope: Scope, main: str | None, sink: Diagn
         )
         return None
     if not root_defs:
-        sink.add(W_EMPTY_LIBRARY, "the file defines no skill, primitive or task", ir.Origin(program.root))
+        sink.add(
+            W_EMPTY_LIBRARY, "the file defines no skill, primitive or task", ir.Origin(program.root)
+        )
     return None
 
 
@@ -111,7 +115,9 @@ def compile_program(result: CompileResult, main: str | None) -> CompileResult:
     try:
         result.xml = emit_xml(result.program, result.scope, chosen).decode("utf-8")
     except RecursionError:
-        result.sink.add(E_NESTING, "the program is nested too deeply", ir.Origin(result.program.root))
+        result.sink.add(
+            E_NESTING, "the program is nested too deeply", ir.Origin(result.program.root)
+        )
     result.main = chosen
     return result
 
@@ -125,7 +131,9 @@ def compile_path(path: Path, main: str | None = None) -> CompileResult:
 
 
 @no_cyclic_gc()
-def compile_text(text: str, main: str | None = None, shown: str = "<input>", base_dir: Path | None = None) -> CompileResult:
+def compile_text(
+    text: str, main: str | None = None, shown: str = "<input>", base_dir: Path | None = None
+) -> CompileResult:
     """Compile source text to XML text."""
     checked = check_text(text, shown, base_dir)
     result = CompileResult(sink=checked.sink, program=checked.program, scope=checked.scope)

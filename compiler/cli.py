@@ -87,8 +87,18 @@ def check(files: tuple[Path, ...]) -> None:
 
 @cli.command("compile")
 @click.argument("file", type=FILE)
-@click.option("--main", "main", metavar="TASK", help="The task (or skill) to execute; default: the file's only task.")
-@click.option("-o", "--output", type=click.Path(path_type=Path, dir_okay=False), help="Write the XML here (atomically) instead of stdout.")
+@click.option(
+    "--main",
+    "main",
+    metavar="TASK",
+    help="The task (or skill) to execute; default: the file's only task.",
+)
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(path_type=Path, dir_okay=False),
+    help="Write the XML here (atomically) instead of stdout.",
+)
 def compile_command(file: Path, main: str | None, output: Path | None) -> None:
     """Compile FILE to BehaviorTree.CPP v4 XML.
 
@@ -105,7 +115,9 @@ def compile_command(file: Path, main: str | None, output: Path | None) -> None:
 
 @cli.command()
 @click.argument("files", nargs=-1, required=True, type=FILE)
-@click.option("--check", "check_only", is_flag=True, help="Write nothing; exit 1 if a file is not formatted.")
+@click.option(
+    "--check", "check_only", is_flag=True, help="Write nothing; exit 1 if a file is not formatted."
+)
 @click.option("-w", "--write", is_flag=True, help="Rewrite the files in place (atomically).")
 def fmt(files: tuple[Path, ...], check_only: bool, write: bool) -> None:
     """Print FILES in canonical form (or check, or rewrite them).
@@ -138,7 +150,12 @@ def fmt(files: tuple[Path, ...], check_only: bool, write: bool) -> None:
 
 @cli.command()
 @click.argument("file", type=FILE)
-@click.option("-o", "--output", type=click.Path(path_type=Path, dir_okay=False), help="Write the source here (atomically) instead of stdout.")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(path_type=Path, dir_okay=False),
+    help="Write the source here (atomically) instead of stdout.",
+)
 def decompile(file: Path, output: Path | None) -> None:
     """Turn BehaviorTree.CPP v4 XML into `.skill` source.
 
@@ -166,9 +183,9 @@ def lib(files: tuple[Path, ...], as_json: bool) -> None:
     Levels follow the Fast Learner paper: leaves and primitives are 0, a skill
     is one more than the highest level it calls.
     """
-    from .library import library_index
+    from .library import Entry, library_index
 
-    entries = []
+    entries: list[Entry] = []
     failed = False
     for path in files:
         result = api.check_path(path)

@@ -175,7 +175,9 @@ def render(diagnostic: Diagnostic, sources: dict[str, str]) -> str:
         out.append(f"  hint: {diagnostic.hint}\n")
     for text, note_origin in diagnostic.notes:
         if note_origin is not None and note_origin.line:
-            out.append(f"  note: {note_origin.source}:{note_origin.line}:{note_origin.col}: {text}\n")
+            out.append(
+                f"  note: {note_origin.source}:{note_origin.line}:{note_origin.col}: {text}\n"
+            )
         else:
             out.append(f"  note: {text}\n")
     return "".join(out)

@@ -43,7 +43,7 @@ GENERATED = Origin("<generated>", kind="generated")
 
 
 def _origin() -> Origin:
-    return field(default=GENERATED, compare=False, hash=False, repr=False, kw_only=True)  # type: ignore[no-any-return]
+    return field(default=GENERATED, compare=False, hash=False, repr=False, kw_only=True)
 
 
 # --------------------------------------------------------------------------- types

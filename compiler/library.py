@@ -81,7 +81,9 @@ def library_index(scope: Scope) -> list[Entry]:
             )
         )
     for defn in scope.definitions.values():
-        kind = "primitive" if isinstance(defn, ir.Primitive) else ("task" if defn.is_task else "skill")
+        kind = (
+            "primitive" if isinstance(defn, ir.Primitive) else ("task" if defn.is_task else "skill")
+        )
         callees = tuple(dict.fromkeys(scope.resolve_alias(c.name) for c in ir.calls_of(defn)))
         entries.append(
             Entry(

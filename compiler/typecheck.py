@@ -236,7 +236,9 @@ class _Checker:
         seen: set[str] = set()
         for member in enum.members:
             if member in seen:
-                self.sink.add(E_DUPLICATE, f"enum `{enum.name}` lists `{member}` twice", enum.origin)
+                self.sink.add(
+                    E_DUPLICATE, f"enum `{enum.name}` lists `{member}` twice", enum.origin
+                )
             seen.add(member)
         if not enum.members:
             self.sink.add(E_EMPTY_BLOCK, f"enum `{enum.name}` has no members", enum.origin)
@@ -516,7 +518,8 @@ class _Checker:
             E_UNDEFINED,
             f"`{name}` is not defined",
             value.origin,
-            hint=suggest(name, candidates) or "world symbols are declared with `object` or `location`",
+            hint=suggest(name, candidates)
+            or "world symbols are declared with `object` or `location`",
         )
         return None
 
@@ -543,7 +546,7 @@ class _Checker:
             shown = value.id if isinstance(value, ir.Name) else _literal_text(value.value)
             hint = None
             if expected in ("Object", "Location") and actual == "String":
-                hint = "world symbols are bare names: write `sim_card`, not `\"sim_card\"`"
+                hint = 'world symbols are bare names: write `sim_card`, not `"sim_card"`'
             elif expected == "Object" and actual == "Location":
                 hint = "a location cannot be picked up; pass an `object`"
             self.sink.add(

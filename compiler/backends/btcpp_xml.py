@@ -184,7 +184,9 @@ def lower_call(call: ir.Call, ctx: _Context) -> etree._Element:
     return element
 
 
-def bind_arguments(call: ir.Call, params: tuple[ir.Param, ...]) -> list[tuple[str, ir.Value | None]]:
+def bind_arguments(
+    call: ir.Call, params: tuple[ir.Param, ...]
+) -> list[tuple[str, ir.Value | None]]:
     """(parameter, value) pairs in parameter order, defaults filled in."""
     given: dict[str, ir.Value] = {}
     positional = [a for a in call.args if a.keyword is None]
@@ -224,7 +226,9 @@ def _children(tag: str) -> Callable[[ir.Stmt, _Context], etree._Element]:
     return lower
 
 
-def _decorator(tag: str, port: str | None = None, attr: str = "") -> Callable[[ir.Stmt, _Context], etree._Element]:
+def _decorator(
+    tag: str, port: str | None = None, attr: str = ""
+) -> Callable[[ir.Stmt, _Context], etree._Element]:
     def lower(stmt: ir.Stmt, ctx: _Context) -> etree._Element:
         element = etree.Element(tag)
         if port is not None:

@@ -75,14 +75,21 @@ def format_cond(cond: ir.Cond, parent: int = 0) -> str:
     else:
         word = " or " if isinstance(cond, ir.Or) else " and "
         # An operand of the same operator is parenthesised so the tree shape survives a round trip.
-        text = word.join(format_cond(op, level + 1 if type(op) is type(cond) else level) for op in cond.operands)
-    return f"({text})" if level < parent or (level == parent and not isinstance(cond, ir.Not)) else text
+        text = word.join(
+            format_cond(op, level + 1 if type(op) is type(cond) else level) for op in cond.operands
+        )
+    return (
+        f"({text})"
+        if level < parent or (level == parent and not isinstance(cond, ir.Not))
+        else text
+    )
 
 
 def format_params(params: tuple[ir.Param, ...]) -> str:
     """``a: T, b: U = default``."""
     return ", ".join(
-        f"{p.name}: {p.type.name}" + (f" = {format_value(p.default)}" if p.default is not None else "")
+        f"{p.name}: {p.type.name}"
+        + (f" = {format_value(p.default)}" if p.default is not None else "")
         for p in params
     )
 
@@ -251,7 +258,9 @@ class _Printer:
             self.block(f"until {format_cond(stmt.cond)}{limit}", stmt, stmt.body, depth)
         elif isinstance(stmt, ir.Parallel):
             counts = [
-                f"{k}={v}" for k, v in (("success", stmt.success), ("failure", stmt.failure)) if v is not None
+                f"{k}={v}"
+                for k, v in (("success", stmt.success), ("failure", stmt.failure))
+                if v is not None
             ]
             head = f"parallel({', '.join(counts)})" if counts else "parallel"
             self.block(head, stmt, stmt.body, depth)
@@ -297,8 +306,21 @@ _BLOCK_KEYWORDS: dict[type, str] = {
 }
 
 PRINTABLE_STATEMENTS = frozenset(
-    {*_BLOCK_KEYWORDS, ir.Call, ir.Check, ir.Set, ir.Succeed, ir.Fail, ir.If, ir.While, ir.Until,
-     ir.Parallel, ir.Retry, ir.Repeat, ir.Timeout}
+    {
+        *_BLOCK_KEYWORDS,
+        ir.Call,
+        ir.Check,
+        ir.Set,
+        ir.Succeed,
+        ir.Fail,
+        ir.If,
+        ir.While,
+        ir.Until,
+        ir.Parallel,
+        ir.Retry,
+        ir.Repeat,
+        ir.Timeout,
+    }
 )
 """Statement classes the printer handles (a test checks this covers the IR)."""
 

@@ -37,7 +37,9 @@ def display_path(path: Path) -> str:
     return str(path) if rel.startswith("..") else rel
 
 
-def read_source(path: Path, shown: str, sink: DiagnosticSink, origin: ir.Origin | None = None) -> str | None:
+def read_source(
+    path: Path, shown: str, sink: DiagnosticSink, origin: ir.Origin | None = None
+) -> str | None:
     """A file's text, or None after reporting why it cannot be read as skill source."""
     try:
         size = path.stat().st_size
@@ -53,7 +55,9 @@ def read_source(path: Path, shown: str, sink: DiagnosticSink, origin: ir.Origin 
         sink.add(E_READ, f"`{shown}` is a directory, not a .skill file", origin or ir.Origin(shown))
         return None
     except OSError as err:
-        sink.add(E_READ, f"cannot read `{shown}`: {err.strerror or err}", origin or ir.Origin(shown))
+        sink.add(
+            E_READ, f"cannot read `{shown}`: {err.strerror or err}", origin or ir.Origin(shown)
+        )
         return None
     return decode_source(data, shown, sink)
 
@@ -61,7 +65,11 @@ def read_source(path: Path, shown: str, sink: DiagnosticSink, origin: ir.Origin 
 def decode_source(data: bytes, shown: str, sink: DiagnosticSink) -> str | None:
     """UTF-8 text of a file's bytes, or None after reporting the first bad byte."""
     if len(data) > MAX_SOURCE_BYTES:
-        sink.add(E_TOO_LARGE, f"the input is larger than {MAX_SOURCE_BYTES // 2**20} MiB", ir.Origin(shown))
+        sink.add(
+            E_TOO_LARGE,
+            f"the input is larger than {MAX_SOURCE_BYTES // 2**20} MiB",
+            ir.Origin(shown),
+        )
         return None
     try:
         text = data.decode("utf-8")
@@ -87,7 +95,9 @@ def load_program(path: Path, sink: DiagnosticSink) -> ir.Program | None:
     return ir.Program(tuple(loader.modules), root)
 
 
-def program_from_text(text: str, shown: str, sink: DiagnosticSink, base_dir: Path | None = None) -> ir.Program | None:
+def program_from_text(
+    text: str, shown: str, sink: DiagnosticSink, base_dir: Path | None = None
+) -> ir.Program | None:
     """Parse source text that is not on disk (its imports resolve from ``base_dir``)."""
     loader = _Loader(sink)
     virtual = (base_dir or Path.cwd()).resolve() / "<text>"

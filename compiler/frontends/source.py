@@ -14,7 +14,7 @@ import functools
 import gc
 from collections.abc import Iterator
 from importlib import resources
-from typing import Any
+from typing import Any, cast
 
 from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
@@ -60,7 +60,9 @@ def parser() -> Lark:
     return _parser_and_transformer()[0]
 
 
-def parse_with_comments(text: str, path: str, sink: DiagnosticSink) -> tuple[ir.Module | None, list[Comment]]:
+def parse_with_comments(
+    text: str, path: str, sink: DiagnosticSink
+) -> tuple[ir.Module | None, list[Comment]]:
     """Parse a file and also return its comments, for the formatter."""
     _seen_comments.clear()
     module = parse_module(text, path, sink)
@@ -142,7 +144,7 @@ def parse_module(text: str, path: str, sink: DiagnosticSink) -> ir.Module | None
     transformer.reset(path, sink)
     try:
         with no_cyclic_gc():
-            decls = lark.parse(text)
+            decls = cast(list[ir.Decl], lark.parse(text))
     except UnexpectedInput as err:
         _report_syntax(err, text, path, sink)
         return None
@@ -184,7 +186,8 @@ def _report_syntax(err: UnexpectedInput, text: str, path: str, sink: DiagnosticS
         message = f"unexpected {found}; expected {_expected(set(err.expected))}"
         origin = _origin_from(path, line, col, line, end)
     elif isinstance(err, UnexpectedCharacters):
-        ch = text[err.pos_in_stream] if err.pos_in_stream < len(text) else ""
+        pos = err.pos_in_stream or 0
+        ch = text[pos] if pos < len(text) else ""
         message = f"unexpected character {ch!r}"
         if ch == "'":
             message += " (strings use double quotes)"
@@ -270,7 +273,9 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
 
     # ---- positions
     def _t(self, tok: Token) -> ir.Origin:
-        return ir.Origin(self.path, tok.line or 0, tok.column or 0, tok.end_line or 0, tok.end_column or 0)
+        return ir.Origin(
+            self.path, tok.line or 0, tok.column or 0, tok.end_line or 0, tok.end_column or 0
+        )
 
     def _span(self, first: Token, last: Token) -> ir.Origin:
         return ir.Origin(
@@ -574,7 +579,9 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
             span = self._span(c[0], c[2])
             return type(inner)(
                 inner.operands,
-                origin=ir.Origin(span.source, span.line, span.col, span.end_line, span.end_col, "source", "paren"),
+                origin=ir.Origin(
+                    span.source, span.line, span.col, span.end_line, span.end_col, "source", "paren"
+                ),
             )
         return inner  # type: ignore[no-any-return]
 
