@@ -11,6 +11,7 @@ from pathlib import Path
 
 from . import ir
 from .diagnostics import E_MAIN, E_NESTING, W_EMPTY_LIBRARY, DiagnosticSink, suggest
+from .frontends.btcpp_xml import DecompileResult
 from .frontends.loader import load_program, program_from_text
 from .frontends.source import no_cyclic_gc
 from .typecheck import Scope, check_program
@@ -138,3 +139,10 @@ def compile_text(
     checked = check_text(text, shown, base_dir)
     result = CompileResult(sink=checked.sink, program=checked.program, scope=checked.scope)
     return compile_program(result, main)
+
+
+def decompile_path(path: Path) -> DecompileResult:
+    """Import a BehaviorTree.CPP v4 XML file as an IR module (``.source`` holds its `.skill` text)."""
+    from .frontends.btcpp_xml import decompile_path as _decompile
+
+    return _decompile(path)

@@ -164,14 +164,11 @@ def decompile(file: Path, output: Path | None) -> None:
     attributes (with a warning).  Compiling the printed source reproduces the
     file's trees.  The XML is parsed with entities, DTDs and network access off.
     """
-    from .backends.skill_source import format_module
-    from .frontends.btcpp_xml import decompile_path
-
-    result = decompile_path(file)
+    result = api.decompile_path(file)
     _report(result.sink)
-    if not result.ok or result.module is None:
+    if not result.ok or result.source is None:
         sys.exit(EXIT_DIAGNOSTICS)
-    _emit(format_module(result.module), output)
+    _emit(result.source, output)
 
 
 @cli.command()

@@ -477,7 +477,9 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
         return int(c[0])
 
     def if_stmt(self, c: list[Any]) -> ir.If:
-        keyword, cond, then, orelse = c
+        # `[_else]` inlines its rule, so an absent else leaves no placeholder.
+        keyword, cond, then, *rest = c
+        orelse = rest[0] if rest else None
         end = then.end
         if isinstance(orelse, ir.If):
             orelse_body: ir.Body | None = (orelse,)
