@@ -179,14 +179,22 @@ def lower_call(call: ir.Call, ctx: _Context) -> etree._Element:
     else:
         element = etree.Element("SubTree")
         element.set("ID", callee.name)
-    for name, value in bind_arguments(call, callee.params):
-        element.set(name, value_text(value, ctx.locals))
+    for param, value in bind_arguments(call, callee.params):
+        if (
+            element.tag == "SubTree"
+            and param.type.name == "Float"
+            and isinstance(value, ir.Literal)
+            and type(value.value) is int
+        ):
+            # BT.CPP stores a SubTree literal "2" as an int, which a double port then rejects.
+            value = ir.Literal(float(value.value))
+        element.set(param.name, value_text(value, ctx.locals))
     return element
 
 
 def bind_arguments(
     call: ir.Call, params: tuple[ir.Param, ...]
-) -> list[tuple[str, ir.Value | None]]:
+) -> list[tuple[ir.Param, ir.Value | None]]:
     """(parameter, value) pairs in parameter order, defaults filled in."""
     given: dict[str, ir.Value] = {}
     positional = [a for a in call.args if a.keyword is None]
@@ -195,7 +203,7 @@ def bind_arguments(
     for arg in call.args:
         if arg.keyword is not None:
             given[arg.keyword] = arg.value
-    return [(p.name, given.get(p.name, p.default)) for p in params]
+    return [(p, given.get(p.name, p.default)) for p in params]
 
 
 def lower_cond(cond: ir.Cond, ctx: _Context) -> etree._Element:

@@ -1,0 +1,156 @@
+"""``skillc run``: load a tree (``.xml``, or ``.skill`` compiled on the fly) and run it in a world.
+
+Output: the summary (result, ticks, simulated time, goal checks) goes to
+stdout, or to stderr when ``--trace -`` writes the trace to stdout.  Errors
+and leaf messages go to stderr.  Exit status: 0 when the tree succeeded and
+every ``--goal`` holds; 1 on failure, a bad file, a failed goal or a world
+error; 2 on a usage error (click's convention).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import IO, Any, NoReturn
+
+import click
+
+from .errors import LoadError
+from .executor import DEFAULT_MAX_TICKS, RunResult, run
+from .loader import Document, build_tree, parse_file, parse_string
+from .worlds import WORLDS, make_world
+from .worlds.base import GoalReport, World, WorldError
+
+
+def _known_world(name: str) -> bool:
+    return name in ("scripted", "assembly") or name.startswith("metaworld")
+
+
+def _fail(message: str) -> NoReturn:
+    click.echo(message, err=True)
+    raise SystemExit(1)
+
+
+def _load_document(file: Path, main: str | None) -> tuple[Document, str | None]:
+    """The document to run and the main tree to ask the loader for."""
+    if not file.exists():
+        _fail(f"{file}: error: no such file")
+    if file.suffix == ".skill":
+        from skillc.compiler.api import compile_path  # lazy: the compiler is heavy
+
+        result = compile_path(file, main=main)
+        if not result.ok or result.xml is None:
+            click.echo(result.render(), err=True)
+            raise SystemExit(1)
+        doc = parse_string(result.xml, source=f"{file} (compiled)")
+        return doc, (main if main is not None and main in doc.trees else None)
+    return parse_file(file), main
+
+
+def _write_trace(records: list[dict[str, Any]], out: IO[str]) -> None:
+    for record in records:
+        out.write(json.dumps(record, default=str) + "\n")
+
+
+def _summary(result: RunResult, world: World, goals: list[GoalReport | str]) -> list[str]:
+    lines = [
+        f"result: {result.status.value}",
+        f"ticks: {result.ticks}",
+        f"sim time: {result.sim_time:.3f} s (tick period {world.tick_period:g} s)",
+    ]
+    for goal in goals:
+        if isinstance(goal, str):
+            lines.append(goal)
+        else:
+            verdict = "PASS" if goal.success else "FAIL"
+            detail = f" ({goal.detail})" if goal.detail else ""
+            lines.append(f"goal {goal.goal}: {verdict}{detail}")
+    return lines
+
+
+@click.command("run")
+@click.argument("file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--world", "world_name", required=True, metavar="W",
+              help=f"the world to run in: {', '.join(WORLDS)}")
+@click.option("--seed", type=int, default=0, show_default=True, help="the world's random seed")
+@click.option("--outcomes", type=click.Path(dir_okay=False, path_type=Path),
+              help="scripted world: a file of 'LEAF_ID: STATUS [STATUS ...]' lines")
+@click.option("--trace", "trace_out", metavar="FILE|-",
+              help="write a JSONL trace of every leaf tick ('-' for stdout)")
+@click.option("--max-ticks", type=click.IntRange(min=1), default=DEFAULT_MAX_TICKS,
+              show_default=True, help="stop (and fail) after this many ticks")
+@click.option("--goal", "goals", multiple=True, metavar="NAME",
+              help="check this task's success after the run (repeatable)")
+@click.option("--main", "main_tree", metavar="TREE", help="the tree (or task) to execute")
+def run_command(
+    file: Path,
+    world_name: str,
+    seed: int,
+    outcomes: Path | None,
+    trace_out: str | None,
+    max_ticks: int,
+    goals: tuple[str, ...],
+    main_tree: str | None,
+) -> None:
+    """Run FILE (.xml, or .skill compiled on the fly) in a world."""
+    if not _known_world(world_name):
+        raise click.BadParameter(f"unknown world '{world_name}'; known worlds: "
+                                 f"{', '.join(WORLDS)}", param_hint="'--world'")
+    if outcomes is not None and world_name != "scripted":
+        raise click.UsageError("--outcomes is only used by --world scripted")
+    try:
+        doc, loader_main = _load_document(file, main_tree)
+    except LoadError as exc:
+        _fail(exc.render())
+    try:
+        world = make_world(world_name, seed=seed, outcomes=outcomes,
+                           leaves=doc.declared_leaves())
+    except WorldError as exc:
+        render = getattr(exc, "render", None)
+        _fail(render() if callable(render) else f"{file}: error: {exc}")
+    try:
+        _run(file, doc, world, loader_main, trace_out, max_ticks, goals)
+    finally:
+        try:
+            world.close()
+        except Exception as exc:  # closing must not hide the run's outcome
+            click.echo(f"note: closing the world failed: {exc}", err=True)
+
+
+def _run(file: Path, doc: Document, world: World, main: str | None, trace_out: str | None,
+         max_ticks: int, goals: tuple[str, ...]) -> None:
+    try:
+        tree = build_tree(doc, world, main=main, trace=trace_out is not None)
+    except LoadError as exc:
+        _fail(exc.render())
+    try:
+        result = run(tree, world, max_ticks)
+    except WorldError as exc:
+        _fail(f"{file}: error: the world failed: {exc}")
+    reports: list[GoalReport | str] = []
+    goals_ok = True
+    for goal in goals:
+        try:
+            report = world.check_goal(goal)
+        except WorldError as exc:
+            reports.append(f"goal {goal}: ERROR ({exc})")
+            goals_ok = False
+            continue
+        reports.append(report)
+        goals_ok = goals_ok and report.success
+    summary_to_stderr = trace_out == "-"
+    if trace_out is not None and result.trace is not None:
+        if trace_out == "-":
+            _write_trace(result.trace, click.get_text_stream("stdout"))
+        else:
+            try:
+                with open(trace_out, "w", encoding="utf-8") as fh:
+                    _write_trace(result.trace, fh)
+            except OSError as exc:
+                _fail(f"{trace_out}: error: cannot write the trace: {exc.strerror}")
+    for message in result.messages:
+        click.echo(f"note: {message}", err=True)
+    for line in _summary(result, world, reports):
+        click.echo(line, err=summary_to_stderr)
+    if not (result.ok and goals_ok):
+        raise SystemExit(1)

@@ -1,0 +1,638 @@
+"""Control nodes, following BehaviorTree.CPP 4.10 ``src/controls/*.cpp`` line by line.
+
+"Yields" (AsyncSequence, AsyncFallback, SequenceWithMemory) return RUNNING
+after a child that completed on its first tick, when more children remain:
+in BT.CPP every node of a ``Tree`` has a wake-up signal, so the condition
+``requiresWakeUp()`` always holds.
+"""
+
+from __future__ import annotations
+
+from ..ports import ConversionError, convert_literal
+from ..worlds.base import Status
+from .base import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, ControlNode, Node, Param, TreeError
+
+
+class Sequence(ControlNode):
+    """Ticks children in order; resumes at a RUNNING child; FAILURE resets to the first."""
+
+    __slots__ = ("idx", "skipped_count")
+    ID = "Sequence"
+
+    def __init__(self, name: str, path: str, children: list[Node], line: int = 0) -> None:
+        super().__init__(name, path, children, line)
+        self.idx = 0
+        self.skipped_count = 0
+
+    def tick(self) -> Status:
+        """One tick (BT.CPP ``SequenceNode::tick``)."""
+        st = self.status
+        if st is IDLE or st is SKIPPED:
+            self.skipped_count = 0
+        self.status = RUNNING
+        children = self.children
+        n = len(children)
+        idx = self.idx
+        while idx < n:
+            st = children[idx].tick()
+            if st is SUCCESS:
+                idx += 1
+            elif st is RUNNING:
+                self.idx = idx
+                return RUNNING
+            elif st is FAILURE:
+                # reset_children(), inlined; children after idx have not been ticked in
+                # this activation, so they are IDLE already
+                for i in range(idx + 1):
+                    child = children[i]
+                    if child.status is RUNNING:
+                        child.halt()
+                    child.status = IDLE
+                self.idx = 0
+                self.status = FAILURE
+                return FAILURE
+            elif st is SKIPPED:
+                idx += 1
+                self.skipped_count += 1
+            else:
+                raise self.idle_child_error()
+        all_skipped = self.skipped_count == n
+        for child in children:
+            if child.status is RUNNING:
+                child.halt()
+            child.status = IDLE
+        self.idx = 0
+        self.skipped_count = 0
+        if all_skipped:
+            return SKIPPED
+        self.status = SUCCESS
+        return SUCCESS
+
+    def halt(self) -> None:
+        """Halt: back to the first child."""
+        self.idx = 0
+        self.skipped_count = 0
+        ControlNode.halt(self)
+
+
+class AsyncSequence(Sequence):
+    """Sequence that yields RUNNING after each child that succeeded on its first tick."""
+
+    __slots__ = ()
+    ID = "AsyncSequence"
+
+    def tick(self) -> Status:
+        """One tick (BT.CPP ``SequenceNode::tick`` with ``asynch_``)."""
+        if self.status is IDLE or self.status is SKIPPED:
+            self.skipped_count = 0
+        self.status = RUNNING
+        children = self.children
+        n = len(children)
+        while self.idx < n:
+            child = children[self.idx]
+            prev = child.status
+            st = child.tick()
+            if st is RUNNING:
+                return RUNNING
+            if st is FAILURE:
+                self.reset_children()
+                self.idx = 0
+                self.status = FAILURE
+                return FAILURE
+            if st is SUCCESS:
+                self.idx += 1
+                if prev is IDLE and self.idx < n:
+                    return RUNNING
+            elif st is SKIPPED:
+                self.idx += 1
+                self.skipped_count += 1
+            else:
+                raise self.idle_child_error()
+        all_skipped = self.skipped_count == n
+        self.reset_children()
+        self.idx = 0
+        self.skipped_count = 0
+        if all_skipped:
+            return SKIPPED
+        self.status = SUCCESS
+        return SUCCESS
+
+
+class SequenceWithMemory(ControlNode):
+    """Sequence that keeps its index on FAILURE and yields after each fresh SUCCESS."""
+
+    __slots__ = ("idx", "skipped_count")
+    ID = "SequenceWithMemory"
+
+    def __init__(self, name: str, path: str, children: list[Node], line: int = 0) -> None:
+        super().__init__(name, path, children, line)
+        self.idx = 0
+        self.skipped_count = 0
+
+    def tick(self) -> Status:
+        """One tick (BT.CPP ``SequenceWithMemory::tick``)."""
+        children = self.children
+        n = len(children)
+        if self.status is IDLE or self.status is SKIPPED:
+            self.skipped_count = 0
+        self.status = RUNNING
+        while self.idx < n:
+            child = children[self.idx]
+            prev = child.status
+            st = child.tick()
+            if st is RUNNING:
+                return RUNNING
+            if st is FAILURE:
+                for i in range(self.idx, n):
+                    self.halt_child(i)
+                self.status = FAILURE
+                return FAILURE
+            if st is SUCCESS:
+                self.idx += 1
+                if prev is IDLE and self.idx < n:
+                    return RUNNING
+            elif st is SKIPPED:
+                self.idx += 1
+                self.skipped_count += 1
+            else:
+                raise self.idle_child_error()
+        all_skipped = self.skipped_count == n
+        if self.idx == n:
+            self.reset_children()
+            self.idx = 0
+            self.skipped_count = 0
+        if all_skipped:
+            return SKIPPED
+        self.status = SUCCESS
+        return SUCCESS
+
+    # halt(): BT.CPP does not reset the index ("should we add this line of code or not?")
+
+
+class Fallback(ControlNode):
+    """Ticks children in order until one succeeds; resumes at a RUNNING child."""
+
+    __slots__ = ("idx", "skipped_count")
+    ID = "Fallback"
+
+    def __init__(self, name: str, path: str, children: list[Node], line: int = 0) -> None:
+        super().__init__(name, path, children, line)
+        self.idx = 0
+        self.skipped_count = 0
+
+    def tick(self) -> Status:
+        """One tick (BT.CPP ``FallbackNode::tick``)."""
+        st = self.status
+        if st is IDLE or st is SKIPPED:
+            self.skipped_count = 0
+        self.status = RUNNING
+        children = self.children
+        n = len(children)
+        idx = self.idx
+        while idx < n:
+            st = children[idx].tick()
+            if st is FAILURE:
+                idx += 1
+            elif st is RUNNING:
+                self.idx = idx
+                return RUNNING
+            elif st is SUCCESS:
+                # reset_children(); children after idx are IDLE already (see Sequence)
+                for i in range(idx + 1):
+                    child = children[i]
+                    if child.status is RUNNING:
+                        child.halt()
+                    child.status = IDLE
+                self.idx = 0
+                self.status = SUCCESS
+                return SUCCESS
+            elif st is SKIPPED:
+                idx += 1
+                self.skipped_count += 1
+            else:
+                raise self.idle_child_error()
+        all_skipped = self.skipped_count == n
+        for child in children:
+            if child.status is RUNNING:
+                child.halt()
+            child.status = IDLE
+        self.idx = 0
+        self.skipped_count = 0
+        if all_skipped:
+            return SKIPPED
+        self.status = FAILURE
+        return FAILURE
+
+    def halt(self) -> None:
+        """Halt: back to the first child."""
+        self.idx = 0
+        self.skipped_count = 0
+        ControlNode.halt(self)
+
+
+class AsyncFallback(Fallback):
+    """Fallback that yields RUNNING after each child that failed on its first tick."""
+
+    __slots__ = ()
+    ID = "AsyncFallback"
+
+    def tick(self) -> Status:
+        """One tick (BT.CPP ``FallbackNode::tick`` with ``asynch_``)."""
+        if self.status is IDLE or self.status is SKIPPED:
+            self.skipped_count = 0
+        self.status = RUNNING
+        children = self.children
+        n = len(children)
+        while self.idx < n:
+            child = children[self.idx]
+            prev = child.status
+            st = child.tick()
+            if st is RUNNING:
+                return RUNNING
+            if st is SUCCESS:
+                self.reset_children()
+                self.idx = 0
+                self.status = SUCCESS
+                return SUCCESS
+            if st is FAILURE:
+                self.idx += 1
+                if prev is IDLE and self.idx < n:
+                    return RUNNING
+            elif st is SKIPPED:
+                self.idx += 1
+                self.skipped_count += 1
+            else:
+                raise self.idle_child_error()
+        all_skipped = self.skipped_count == n
+        self.reset_children()
+        self.idx = 0
+        self.skipped_count = 0
+        if all_skipped:
+            return SKIPPED
+        self.status = FAILURE
+        return FAILURE
+
+
+class ReactiveSequence(ControlNode):
+    """Re-ticks every child from the first on every tick; RUNNING halts all the others."""
+
+    __slots__ = ()
+    ID = "ReactiveSequence"
+
+    def tick(self) -> Status:
+        """One tick (BT.CPP ``ReactiveSequence::tick``; the multiple-RUNNING throw is off)."""
+        all_skipped = True
+        self.status = RUNNING
+        children = self.children
+        for index, child in enumerate(children):
+            st = child.tick()
+            if st is not SKIPPED:
+                all_skipped = False
+            if st is SUCCESS:
+                continue
+            if st is RUNNING:
+                for i, other in enumerate(children):
+                    if i != index:
+                        if other.status is RUNNING:
+                            other.halt()
+                        other.status = IDLE
+                return RUNNING
+            if st is FAILURE:
+                self.reset_children()
+                self.status = FAILURE
+                return FAILURE
+            if st is SKIPPED:
+                self.halt_child(index)
+            else:
+                raise self.idle_child_error()
+        self.reset_children()
+        if all_skipped:
+            return SKIPPED
+        self.status = SUCCESS
+        return SUCCESS
+
+
+class ReactiveFallback(ControlNode):
+    """Re-ticks every child from the first on every tick until one succeeds."""
+
+    __slots__ = ()
+    ID = "ReactiveFallback"
+
+    def tick(self) -> Status:
+        """One tick (BT.CPP ``ReactiveFallback::tick``; the multiple-RUNNING throw is off)."""
+        all_skipped = True
+        self.status = RUNNING
+        children = self.children
+        for index, child in enumerate(children):
+            st = child.tick()
+            if st is not SKIPPED:
+                all_skipped = False
+            if st is FAILURE:
+                continue
+            if st is RUNNING:
+                for i, other in enumerate(children):
+                    if i != index:
+                        if other.status is RUNNING:
+                            other.halt()
+                        other.status = IDLE
+                return RUNNING
+            if st is SUCCESS:
+                self.reset_children()
+                self.status = SUCCESS
+                return SUCCESS
+            if st is SKIPPED:
+                self.halt_child(index)
+            else:
+                raise self.idle_child_error()
+        self.reset_children()
+        if all_skipped:
+            return SKIPPED
+        self.status = FAILURE
+        return FAILURE
+
+
+def _threshold(value: int, n: int) -> int:
+    """BT.CPP: a negative threshold t means max(N + t + 1, 0)."""
+    return max(n + value + 1, 0) if value < 0 else value
+
+
+class Parallel(ControlNode):
+    """Ticks every child that has not completed; succeeds or fails on its thresholds."""
+
+    __slots__ = ("completed", "failure_count", "failure_param", "success_count", "success_param")
+    ID = "Parallel"
+
+    def __init__(
+        self, name: str, path: str, children: list[Node], success: Param, failure: Param,
+        line: int = 0,
+    ) -> None:
+        super().__init__(name, path, children, line)
+        self.success_param = success
+        self.failure_param = failure
+        self.completed = [False] * len(children)
+        self.success_count = 0
+        self.failure_count = 0
+
+    def _clear(self) -> None:
+        self.completed = [False] * len(self.children)
+        self.success_count = 0
+        self.failure_count = 0
+
+    def tick(self) -> Status:
+        """One tick (BT.CPP ``ParallelNode::tick``)."""
+        success_threshold = self.success_param.get(self.path)
+        failure_threshold = self.failure_param.get(self.path)
+        children = self.children
+        n = len(children)
+        required_success = _threshold(success_threshold, n)
+        required_failure = _threshold(failure_threshold, n)
+        if n < required_success:
+            raise TreeError(f"[{self.path}]: Number of children is less than threshold. "
+                            "Can never succeed.")
+        if n < required_failure:
+            raise TreeError(f"[{self.path}]: Number of children is less than threshold. "
+                            "Can never fail.")
+        self.status = RUNNING
+        skipped = 0
+        completed = self.completed
+        for i, child in enumerate(children):
+            if not completed[i]:
+                st = child.tick()
+                if st is SKIPPED:
+                    skipped += 1
+                elif st is SUCCESS:
+                    completed[i] = True
+                    self.success_count += 1
+                elif st is FAILURE:
+                    completed[i] = True
+                    self.failure_count += 1
+                elif st is not RUNNING:
+                    raise self.idle_child_error()
+            if self.success_count >= required_success or (
+                success_threshold < 0 and self.success_count + skipped >= required_success
+            ):
+                self._clear()
+                self.reset_children()
+                self.status = SUCCESS
+                return SUCCESS
+            if n - self.failure_count < required_success or self.failure_count == required_failure:
+                self._clear()
+                self.reset_children()
+                self.status = FAILURE
+                return FAILURE
+        return SKIPPED if skipped == n else RUNNING
+
+    def halt(self) -> None:
+        """Halt: forget the completed children."""
+        self._clear()
+        ControlNode.halt(self)
+
+
+class ParallelAll(ControlNode):
+    """Ticks the children until all complete; FAILURE when failures reach max_failures."""
+
+    __slots__ = ("completed", "failure_count", "max_failures")
+    ID = "ParallelAll"
+
+    def __init__(
+        self, name: str, path: str, children: list[Node], max_failures: Param, line: int = 0,
+    ) -> None:
+        super().__init__(name, path, children, line)
+        self.max_failures = max_failures
+        self.completed = [False] * len(children)
+        self.failure_count = 0
+
+    def tick(self) -> Status:
+        """One tick (BT.CPP ``ParallelAllNode::tick``)."""
+        children = self.children
+        n = len(children)
+        threshold = _threshold(self.max_failures.get(self.path), n)
+        if n < threshold:
+            raise TreeError(f"[{self.path}]: Number of children is less than threshold. "
+                            "Can never fail.")
+        self.status = RUNNING
+        skipped = 0
+        completed = self.completed
+        for i, child in enumerate(children):
+            if completed[i]:
+                continue
+            st = child.tick()
+            if st is SUCCESS:
+                completed[i] = True
+            elif st is FAILURE:
+                completed[i] = True
+                self.failure_count += 1
+            elif st is SKIPPED:
+                skipped += 1
+            elif st is not RUNNING:
+                raise self.idle_child_error()
+        if skipped == n:
+            return SKIPPED
+        if skipped + sum(completed) >= n:
+            self.reset_children()
+            self.completed = [False] * n
+            result = FAILURE if self.failure_count >= threshold else SUCCESS
+            self.failure_count = 0
+            self.status = result
+            return result
+        return RUNNING
+
+    def halt(self) -> None:
+        """Halt: forget the completed children."""
+        self.completed = [False] * len(self.children)
+        self.failure_count = 0
+        ControlNode.halt(self)
+
+
+class IfThenElse(ControlNode):
+    """Child 0 is the condition, evaluated once; then child 1 (SUCCESS) or child 2."""
+
+    __slots__ = ("child_idx",)
+    ID = "IfThenElse"
+
+    def __init__(self, name: str, path: str, children: list[Node], line: int = 0) -> None:
+        super().__init__(name, path, children, line)
+        self.child_idx = 0
+
+    def tick(self) -> Status:
+        """One tick (BT.CPP ``IfThenElseNode::tick``)."""
+        children = self.children
+        n = len(children)
+        self.status = RUNNING
+        if self.child_idx == 0:
+            cond = children[0].tick()
+            if cond is RUNNING:
+                return RUNNING
+            if cond is SUCCESS:
+                self.child_idx = 1
+            elif cond is FAILURE:
+                if n == 3:
+                    self.child_idx = 2
+                else:
+                    # quirk: returns without resetting the condition child
+                    self.status = FAILURE
+                    return FAILURE
+        if self.child_idx > 0:
+            st = children[self.child_idx].tick()
+            if st is RUNNING:
+                return RUNNING
+            self.reset_children()
+            self.child_idx = 0
+            if st is not SKIPPED:
+                self.status = st
+            return st
+        raise TreeError(f"[{self.path}]: Something unexpected happened in IfThenElseNode "
+                        "(the condition returned SKIPPED)")
+
+    def halt(self) -> None:
+        """Halt: back to the condition."""
+        self.child_idx = 0
+        ControlNode.halt(self)
+
+
+class WhileDoElse(ControlNode):
+    """Reactive if/else: the condition is ticked on every tick."""
+
+    __slots__ = ()
+    ID = "WhileDoElse"
+
+    def tick(self) -> Status:
+        """One tick (BT.CPP ``WhileDoElseNode::tick``)."""
+        children = self.children
+        n = len(children)
+        self.status = RUNNING
+        cond = children[0].tick()
+        if cond is RUNNING:
+            return RUNNING
+        if cond is SUCCESS:
+            if n == 3:
+                self.halt_child(2)
+            st = children[1].tick()
+        elif cond is FAILURE:
+            if n == 3:
+                self.halt_child(1)
+                st = children[2].tick()
+            else:
+                st = FAILURE
+        else:
+            # BT.CPP: the status stays IDLE, resetChildren() runs, then setStatus(IDLE) throws.
+            self.reset_children()
+            raise TreeError(f"[{self.path}]: WhileDoElse cannot return IDLE "
+                            "(its condition returned SKIPPED)")
+        if st is RUNNING:
+            return RUNNING
+        self.reset_children()
+        if st is not SKIPPED:
+            self.status = st
+        return st
+
+
+class Switch(ControlNode):
+    """SwitchN: ticks the child whose ``case_i`` equals ``variable``; the last is the default."""
+
+    __slots__ = ("cases", "running_child", "variable")
+    ID = "Switch"
+
+    def __init__(
+        self, name: str, path: str, children: list[Node], variable: Param, cases: list[Param],
+        line: int = 0,
+    ) -> None:
+        super().__init__(name, path, children, line)
+        self.variable = variable
+        self.cases = cases
+        self.running_child = -1
+
+    @staticmethod
+    def _matches(variable: str, case: str) -> bool:
+        if variable == case:
+            return True
+        try:
+            return bool(convert_literal("int", variable) == convert_literal("int", case))
+        except ConversionError:
+            pass
+        try:
+            a = convert_literal("float", variable)
+            b = convert_literal("float", case)
+        except ConversionError:
+            return False
+        return bool(abs(a - b) < 2.220446049250313e-16)
+
+    def tick(self) -> Status:
+        """One tick (BT.CPP ``SwitchNode<N>::tick``)."""
+        n_cases = len(self.cases)
+        match = n_cases  # default child
+        try:
+            variable = self.variable.get(self.path)
+        except TreeError:
+            variable = None
+        if variable is not None:
+            text = variable if isinstance(variable, str) else str(variable)
+            for i, case in enumerate(self.cases):
+                try:
+                    value = case.get(self.path)
+                except TreeError:
+                    continue
+                if value is None:
+                    continue
+                if self._matches(text, value if isinstance(value, str) else str(value)):
+                    match = i
+                    break
+        if self.running_child != -1 and self.running_child != match:
+            self.halt_child(self.running_child)
+        st = self.children[match].tick()
+        if st is SKIPPED:
+            self.running_child = -1
+            return SKIPPED
+        if st is RUNNING:
+            self.running_child = match
+            self.status = RUNNING
+            return RUNNING
+        self.reset_children()
+        self.running_child = -1
+        self.status = st
+        return st
+
+    def halt(self) -> None:
+        """Halt: forget the running branch."""
+        self.running_child = -1
+        ControlNode.halt(self)

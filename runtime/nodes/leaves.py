@@ -1,0 +1,445 @@
+"""Leaf nodes: world-implemented actions and conditions, and BT.CPP's builtin leaves.
+
+A world leaf wraps one :class:`~skillc.runtime.worlds.base.Leaf` instance.
+
+* An **action** behaves like BT.CPP's ``StatefulActionNode``: ``on_start`` when
+  ticked IDLE, ``on_running`` when ticked RUNNING, ``on_halted`` when halted
+  while RUNNING.  Ticked while it still holds a SUCCESS or FAILURE that no
+  parent has reset, it returns that status again without calling the world
+  (BT.CPP quirk: e.g. the condition child of a WhileDoElse whose branch is
+  RUNNING).
+* A **condition** behaves like ``ConditionNode``: every tick calls
+  ``on_start``; RUNNING is not allowed.
+
+An exception raised by the world, an invalid returned status or an input that
+cannot be read makes the leaf return FAILURE; the message, with the node's path,
+goes to the run's messages (and to the trace when tracing is on).
+
+Tracing lives in separate subclasses (``Traced*``), installed by the loader
+only when tracing is on, so the plain classes pay nothing for it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from types import MappingProxyType
+from typing import Any
+
+from ..blackboard import EMPTY, Blackboard, Entry
+from ..ports import COERCE, ConversionError, kind_of
+from ..worlds.base import Leaf, Status
+from .base import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Context, Node, Param, TreeError
+
+NO_INPUTS: Mapping[str, Any] = MappingProxyType({})
+
+
+class InputError(Exception):
+    """An input port could not be read (empty entry, value of the wrong type)."""
+
+
+class InputPort:
+    """How a leaf reads one input port: a converted literal or a blackboard entry."""
+
+    __slots__ = ("coerce", "const", "entry", "name", "optional")
+
+    def __init__(
+        self, name: str, const: Any = None, entry: Entry | None = None,
+        coerce: Callable[[Any], Any] | None = None, optional: bool = False,
+    ) -> None:
+        self.name = name
+        self.const = const
+        self.entry = entry
+        self.coerce = coerce
+        self.optional = optional  # an inout port: left out while its entry is empty
+
+
+def _read_inputs(ports: tuple[InputPort, ...]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for port in ports:
+        entry = port.entry
+        if entry is None:
+            out[port.name] = port.const
+            continue
+        value = entry.value
+        if value is EMPTY:
+            if port.optional:
+                continue
+            raise InputError(f"input port [{port.name}]: blackboard entry '{entry.key}' is empty")
+        try:
+            out[port.name] = port.coerce(value)  # type: ignore[misc]
+        except ConversionError as exc:
+            raise InputError(f"input port [{port.name}]: {exc}") from None
+    return out
+
+
+class WorldLeaf(Node):
+    """Common state of the world-implemented leaves."""
+
+    __slots__ = ("ctx", "dyn", "impl", "leaf_id", "on_running", "on_start", "static")
+
+    def __init__(
+        self, name: str, path: str, leaf_id: str, impl: Leaf, ports: tuple[InputPort, ...],
+        ctx: Context, line: int = 0,
+    ) -> None:
+        super().__init__(name, path, line)
+        self.leaf_id = leaf_id
+        self.impl = impl
+        self.on_start = impl.on_start
+        self.on_running = impl.on_running
+        self.ctx = ctx
+        if all(p.entry is None for p in ports):
+            self.static: Mapping[str, Any] | None = (
+                MappingProxyType({p.name: p.const for p in ports}) if ports else NO_INPUTS
+            )
+            self.dyn: tuple[InputPort, ...] = ()
+        else:
+            self.static = None
+            self.dyn = ports
+
+    def inputs(self) -> Mapping[str, Any]:
+        """The leaf's inputs as it would read them now (raises InputError)."""
+        static = self.static
+        return static if static is not None else _read_inputs(self.dyn)
+
+    def _fail(self, exc: BaseException) -> Status:
+        return self._error(self._exception_message(exc))
+
+    def _exception_message(self, exc: BaseException) -> str:
+        if isinstance(exc, InputError):
+            return f"leaf '{self.leaf_id}': {exc}"
+        return f"leaf '{self.leaf_id}' raised {type(exc).__name__}: {exc}"
+
+    def _status_message(self, value: object) -> str:
+        if value is RUNNING:
+            return f"condition '{self.leaf_id}' returned RUNNING"
+        return f"leaf '{self.leaf_id}' returned {value!r}, not a Status"
+
+    def _error(self, message: str) -> Status:
+        self.ctx.error(self.path, message)
+        self.status = FAILURE
+        return FAILURE
+
+    def _bad_status(self, value: object) -> Status:
+        return self._error(self._status_message(value))
+
+    def halt(self) -> None:
+        """Halt a RUNNING leaf: ``on_halted()``, then IDLE."""
+        try:
+            self.impl.on_halted()
+        except Exception as exc:
+            self.ctx.error(self.path, f"leaf '{self.leaf_id}' on_halted raised "
+                                      f"{type(exc).__name__}: {exc}")
+        self.status = IDLE
+
+
+class ActionLeaf(WorldLeaf):
+    """A world action with StatefulActionNode semantics."""
+
+    __slots__ = ()
+
+    def tick(self) -> Status:
+        """One tick."""
+        st = self.status
+        if st is IDLE:
+            try:
+                static = self.static
+                new = self.on_start(static if static is not None else _read_inputs(self.dyn))
+            except Exception as exc:
+                return self._fail(exc)
+        elif st is RUNNING:
+            try:
+                static = self.static
+                new = self.on_running(static if static is not None else _read_inputs(self.dyn))
+            except Exception as exc:
+                return self._fail(exc)
+        else:
+            return st  # completed and not reset by the parent: BT.CPP returns it again
+        if new is SUCCESS or new is FAILURE or new is RUNNING:
+            self.status = new
+            return new
+        if new is SKIPPED:
+            return SKIPPED
+        return self._bad_status(new)
+
+
+class ConditionLeaf(WorldLeaf):
+    """A world condition: evaluated on every tick, never RUNNING."""
+
+    __slots__ = ()
+
+    def tick(self) -> Status:
+        """One tick."""
+        try:
+            static = self.static
+            new = self.on_start(static if static is not None else _read_inputs(self.dyn))
+        except Exception as exc:
+            return self._fail(exc)
+        if new is SUCCESS or new is FAILURE:
+            self.status = new
+            return new
+        if new is SKIPPED:
+            return SKIPPED
+        return self._bad_status(new)
+
+
+HALTED = "HALTED"
+
+
+class TraceError:
+    """A trace entry for a leaf that failed with an error."""
+
+    __slots__ = ("inputs", "leaf_id", "message")
+
+    def __init__(self, leaf_id: str, inputs: dict[str, Any], message: str) -> None:
+        self.leaf_id = leaf_id
+        self.inputs = inputs
+        self.message = message
+
+
+class _TracedMixin:
+    """Trace entries for leaf errors and halts (the traced ticks are in the subclasses).
+
+    The raw trace is a flat list, so that a traced tick allocates nothing: the
+    tree appends the tick number (an int) before each root tick; a traced leaf
+    appends itself, then its status (or ``"HALTED"``), then — only for a leaf
+    with blackboard inputs — the inputs it read; an error is one
+    :class:`TraceError`.  :meth:`Context.trace` turns this into JSON objects.
+    """
+
+    __slots__ = ()
+
+    def _trace_failure(self: Any, message: str, inputs: Mapping[str, Any] | None) -> Status:
+        self._append(TraceError(self.leaf_id, dict(inputs) if inputs is not None else {},
+                                message))
+        return self._error(message)  # type: ignore[no-any-return]
+
+    def halt(self: Any) -> None:
+        """Halt, recording a HALTED line in the trace."""
+        append = self._append
+        append(self)
+        append(HALTED)
+        WorldLeaf.halt(self)
+
+
+def _init_traced(leaf: Any) -> None:
+    records = leaf.ctx.records
+    assert records is not None, "a traced leaf needs a tracing Context"
+    leaf._append = records.append
+    leaf._plain = dict(leaf.static) if leaf.static is not None else None
+
+
+class TracedActionLeaf(_TracedMixin, ActionLeaf):
+    """ActionLeaf that records every call into the world in the trace."""
+
+    __slots__ = ("_append", "_plain")
+    _append: Callable[[object], None]
+    _plain: dict[str, Any] | None
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        _init_traced(self)
+
+    def tick(self) -> Status:
+        """One tick, traced."""
+        st = self.status
+        if st is IDLE:
+            fn = self.on_start
+        elif st is RUNNING:
+            fn = self.on_running
+        else:
+            return st
+        static = self.static
+        if static is not None:
+            try:
+                new = fn(static)
+            except Exception as exc:
+                return self._trace_failure(self._exception_message(exc), static)
+            if new is SUCCESS or new is FAILURE or new is RUNNING or new is SKIPPED:
+                if new is not SKIPPED:
+                    self.status = new
+                append = self._append
+                append(self)
+                append(new)
+                return new
+            return self._trace_failure(self._status_message(new), static)
+        inputs = None
+        try:
+            inputs = _read_inputs(self.dyn)
+            new = fn(inputs)
+        except Exception as exc:
+            return self._trace_failure(self._exception_message(exc), inputs)
+        if new is SUCCESS or new is FAILURE or new is RUNNING or new is SKIPPED:
+            if new is not SKIPPED:
+                self.status = new
+            append = self._append
+            append(self)
+            append(new)
+            append(inputs)
+            return new
+        return self._trace_failure(self._status_message(new), inputs)
+
+
+class TracedConditionLeaf(_TracedMixin, ConditionLeaf):
+    """ConditionLeaf that records every evaluation in the trace."""
+
+    __slots__ = ("_append", "_plain")
+    _append: Callable[[object], None]
+    _plain: dict[str, Any] | None
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        _init_traced(self)
+
+    def tick(self) -> Status:
+        """One tick, traced."""
+        static = self.static
+        inputs: Mapping[str, Any] | None = static
+        try:
+            if static is None:
+                inputs = _read_inputs(self.dyn)
+                new = self.on_start(inputs)
+            else:
+                new = self.on_start(static)
+        except Exception as exc:
+            return self._trace_failure(self._exception_message(exc), inputs)
+        if new is SUCCESS or new is FAILURE or new is SKIPPED:
+            if new is not SKIPPED:
+                self.status = new
+            append = self._append
+            append(self)
+            append(new)
+            if static is None:
+                append(inputs)
+            return new
+        return self._trace_failure(self._status_message(new), inputs)
+
+
+# --------------------------------------------------------------------------- builtins
+
+
+class AlwaysSuccess(Node):
+    """Returns SUCCESS."""
+
+    __slots__ = ()
+    ID = "AlwaysSuccess"
+
+    def tick(self) -> Status:
+        """One tick."""
+        self.status = SUCCESS
+        return SUCCESS
+
+
+class AlwaysFailure(Node):
+    """Returns FAILURE."""
+
+    __slots__ = ()
+    ID = "AlwaysFailure"
+
+    def tick(self) -> Status:
+        """One tick."""
+        self.status = FAILURE
+        return FAILURE
+
+
+class SetBlackboard(Node):
+    """Copy a literal, or another entry's value, into the entry named by ``output_key``."""
+
+    __slots__ = ("blackboard", "output_key", "value_entry", "value_literal")
+    ID = "SetBlackboard"
+
+    def __init__(
+        self, name: str, path: str, blackboard: Blackboard, output_key: Param,
+        value_literal: str | None, value_entry: Entry | None, line: int = 0,
+    ) -> None:
+        super().__init__(name, path, line)
+        self.blackboard = blackboard
+        self.output_key = output_key
+        self.value_literal = value_literal
+        self.value_entry = value_entry
+
+    def tick(self) -> Status:
+        """One tick (BT.CPP ``SetBlackboardNode::tick``, quirk Q2 included)."""
+        key = self.output_key.get(self.path)
+        if not isinstance(key, str):
+            key = str(key)
+        bb = self.blackboard
+        dst = bb.find(key)
+        src = self.value_entry
+        if src is not None:
+            if dst is None:
+                dst = bb.entry(key, src.type)
+            out = src.value
+        else:
+            out = self.value_literal
+        if out is EMPTY:
+            self.status = FAILURE
+            return FAILURE
+        if dst is not None and kind_of(dst.type) != "str" and isinstance(out, str):
+            if dst.type is None:
+                # Quirk Q2: parseString() of an AnyTypeAllowed entry yields an empty value,
+                # and the entry's type becomes BT::Any, which the next write cannot convert.
+                out = EMPTY
+                dst.type = "BT::Any"
+            elif dst.type == "BT::Any":
+                raise TreeError(f"{self.path}: Can't convert string [{out}] to type [BT::Any]")
+            else:
+                try:
+                    out = COERCE[kind_of(dst.type)](out)
+                except ConversionError as exc:
+                    raise TreeError(f"{self.path}: Can't convert string [{out}] to type "
+                                    f"[{dst.type}]: {exc}") from None
+        if dst is None:
+            dst = bb.entry(key, "std::string")
+        dst.value = out
+        self.status = SUCCESS
+        return SUCCESS
+
+
+class UnsetBlackboard(Node):
+    """Empty the entry named by ``key``."""
+
+    __slots__ = ("blackboard", "key")
+    ID = "UnsetBlackboard"
+
+    def __init__(self, name: str, path: str, blackboard: Blackboard, key: Param,
+                 line: int = 0) -> None:
+        super().__init__(name, path, line)
+        self.blackboard = blackboard
+        self.key = key
+
+    def tick(self) -> Status:
+        """One tick."""
+        self.blackboard.unset(str(self.key.get(self.path)))
+        self.status = SUCCESS
+        return SUCCESS
+
+
+class Sleep(Node):
+    """RUNNING until ``msec`` simulated milliseconds have passed, then SUCCESS."""
+
+    __slots__ = ("ctx", "msec", "start_time")
+    ID = "Sleep"
+
+    def __init__(self, name: str, path: str, msec: Param, ctx: Context, line: int = 0) -> None:
+        super().__init__(name, path, line)
+        self.msec = msec
+        self.ctx = ctx
+        self.start_time = 0.0
+
+    def tick(self) -> Status:
+        """One tick (StatefulActionNode: onStart / onRunning)."""
+        st = self.status
+        if st is IDLE:
+            if self.msec.get(self.path) <= 0:
+                self.status = SUCCESS
+                return SUCCESS
+            self.start_time = self.ctx.now()
+            self.status = RUNNING
+            return RUNNING
+        if st is RUNNING:
+            elapsed_ms = (self.ctx.now() - self.start_time) * 1000.0
+            if elapsed_ms >= self.msec.get(self.path) - 1e-9:
+                self.status = SUCCESS
+                return SUCCESS
+            return RUNNING
+        return st
