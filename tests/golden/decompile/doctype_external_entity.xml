@@ -1,0 +1,9 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!DOCTYPE root [
+  <!ENTITY secret SYSTEM "file:///etc/passwd">
+]>
+<root BTCPP_format="4">
+  <BehaviorTree ID="Main">
+    <Action ID="say" text="&secret;"/>
+  </BehaviorTree>
+</root>
