@@ -86,10 +86,26 @@ E_XML_MALFORMED = _code("E040", _E, "the XML is malformed")
 E_XML_FORBIDDEN = _code("E041", _E, "the XML uses a forbidden feature (DTD, entities)")
 E_XML_STRUCTURE = _code("E042", _E, "the XML is not a BehaviorTree.CPP v4 file")
 E_XML_UNSUPPORTED = _code("E043", _E, "the node cannot be expressed in the skill language")
+# Demonstrations and learning (compiler/frontends/demos.py, compiler/learning/).
+E_DEMO_JSON = _code("E050", _E, "a demonstration line is not valid JSON")
+E_DEMO_SHAPE = _code("E051", _E, "a demonstration line is not a step object")
+E_DEMO_FIELD = _code("E052", _E, "a field of a demonstration step has the wrong type")
+E_DEMO_CALL = _code("E053", _E, "a call in a demonstration does not parse")
+E_DEMO_DECLARATION = _code("E054", _E, "a call in a demonstration does not match its declaration")
+E_DEMO_ORDER = _code("E055", _E, "a step follows the final step of its episode")
+E_DEMO_FEATURES = _code("E056", _E, "the steps do not record the same features")
+E_DEMO_EMPTY = _code("E057", _E, "the file holds no demonstration steps")
+E_DEMO_RESERVED = _code("E058", _E, "a demonstration names a leaf reserved for history features")
+E_LEARN_VERIFY = _code("E059", _E, "the learned tree does not pick the decision tree's action")
 # Warnings.
 W_UNUSED_PARAMETER = _code("W101", _W, "a parameter is never used")
 W_INFERRED_LEAF = _code("W102", _W, "a leaf was not declared and its declaration was inferred")
 W_EMPTY_LIBRARY = _code("W103", _W, "the file defines no tree")
+W_DEMO_NO_FINAL = _code(
+    "W150", _W, "no episode ends with a final state: no episode skill is learned"
+)
+W_DEMO_CONFLICT = _code("W151", _W, "one state is demonstrated with different actions")
+W_MINIMIZER_GAVE_UP = _code("W152", _W, "the exact minimiser gave up; Espresso's cover is used")
 
 
 def registry() -> Sequence[Code]:
@@ -189,10 +205,11 @@ _MAX_QUOTE = 200
 def _quote(text: str | None, o: Origin) -> list[str]:
     if text is None:
         return []
-    lines = text.splitlines()
+    # Lines as the lexer counts them: only "\n" ends a line (not \f, U+2028, …).
+    lines = text.split("\n")
     if not 1 <= o.line <= len(lines):
         return []
-    line = lines[o.line - 1].replace("\t", " ")
+    line = _printable(lines[o.line - 1].rstrip("\r"))
     start = max(o.col - 1, 0)
     if len(line) > _MAX_QUOTE:
         # Keep the quoted window around the caret so huge lines stay readable.
@@ -204,6 +221,16 @@ def _quote(text: str | None, o: Origin) -> list[str]:
         width = 1
     width = max(1, min(width, len(line) - start)) if start < len(line) else 1
     return [f"    {line}\n", f"    {' ' * start}{'^' * width}\n"]
+
+
+def _printable(line: str) -> str:
+    """A source line safe to print: tabs as spaces, other control characters as U+FFFD."""
+    return "".join(
+        " "
+        if ch == "\t"
+        else ("\ufffd" if ord(ch) < 32 or 0x7F <= ord(ch) < 0xA0 or ch in "\u2028\u2029" else ch)
+        for ch in line
+    )
 
 
 def suggest(name: str, candidates: Iterable[str]) -> str | None:

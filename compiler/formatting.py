@@ -4,18 +4,23 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from . import ir
 from .backends.skill_source import format_module
-from .diagnostics import DiagnosticSink
+from .diagnostics import E_NESTING, DiagnosticSink
 from .frontends.loader import display_path, read_source
 from .frontends.source import parse_with_comments
 
 
 def format_text(text: str, shown: str, sink: DiagnosticSink) -> str | None:
     """Canonical source for ``text``, or None after reporting syntax errors."""
-    module, comments = parse_with_comments(text, shown, sink)
-    if module is None or sink.has_errors:
+    try:
+        module, comments = parse_with_comments(text, shown, sink)
+        if module is None or sink.has_errors:
+            return None
+        return format_module(module, comments)
+    except RecursionError:
+        sink.add(E_NESTING, "the file is nested too deeply to format", ir.Origin(shown, 1, 1))
         return None
-    return format_module(module, comments)
 
 
 def format_path(path: Path) -> tuple[str | None, str | None, DiagnosticSink]:

@@ -8,6 +8,7 @@ networkx).  Every error that can be found is reported, not only the first.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
@@ -49,6 +50,21 @@ BTCPP_BUILTIN_IDS = frozenset(
     """.split()
 )
 """Node IDs and tags BehaviorTree.CPP 4.10 registers or reserves: user names must differ."""
+
+KEYWORDS = frozenset(
+    """
+    import enum object location condition action primitive skill task alias requires skip when
+    do check sequence memory fallback reactive parallel if else while until max retry repeat
+    timeout invert force success failure keep running set succeed fail and or not true false
+    """.split()
+)
+"""Words of the language: a declared name that is one of them could not be used everywhere."""
+
+RESERVED_PORTS = frozenset({"ID", "name"})
+"""Attribute names BehaviorTree.CPP reserves on every node (ports must also start with a letter)."""
+
+INT_MIN, INT_MAX = -(2**31), 2**31 - 1
+"""The range of BT.CPP's `int` ports and counts."""
 
 Callee = ir.LeafDecl | ir.Primitive | ir.Skill
 
@@ -109,6 +125,20 @@ def build_scope(program: ir.Program, sink: DiagnosticSink) -> Scope:
             )
             continue
         first[name] = decl
+        if name in KEYWORDS and not isinstance(decl, ir.SymbolDecl):
+            sink.add(
+                E_RESERVED,
+                f"`{name}` is a keyword of the skill language and cannot be declared",
+                decl.origin,
+                hint=f"rename it, e.g. `{name}_`",
+            )
+        if isinstance(decl, ir.EnumDecl) and name in ir.BUILTIN_TYPES:
+            sink.add(
+                E_RESERVED,
+                f"`{name}` is a built-in type",
+                decl.origin,
+                hint=f"rename it, e.g. `{name}Kind`",
+            )
         if isinstance(decl, ir.LeafDecl | ir.Primitive | ir.Skill) and name in BTCPP_BUILTIN_IDS:
             sink.add(
                 E_RESERVED,
@@ -224,6 +254,12 @@ class _Checker:
         target = self.scope.resolve_alias(alias.name)
         if target in self.scope.aliases:
             self.sink.add(E_UNDEFINED, f"alias `{alias.name}` refers to itself", alias.origin)
+        elif target in self.scope.symbols or target in self.scope.enums:
+            self.sink.add(
+                E_NOT_CALLABLE,
+                f"alias `{alias.name}` refers to `{target}`, which is not a skill or a leaf",
+                alias.origin,
+            )
         elif target not in self.scope.leaves and target not in self.scope.definitions:
             self.sink.add(
                 E_UNDEFINED,
@@ -254,6 +290,15 @@ class _Checker:
                     E_DUPLICATE, f"`{owner}` has two parameters named `{param.name}`", param.origin
                 )
                 continue
+            if param.name in RESERVED_PORTS or param.name.startswith("_"):
+                self.sink.add(
+                    E_RESERVED,
+                    f"`{param.name}` cannot name a parameter: BehaviorTree.CPP reserves it"
+                    if param.name in RESERVED_PORTS
+                    else f"`{param.name}` cannot name a parameter: ports must start with a letter",
+                    param.origin,
+                    hint=f"rename it, e.g. `{param.name.strip('_') or 'p'}_value`",
+                )
             type_name = param.type.name
             if type_name not in self.type_names:
                 self.sink.add(
@@ -267,7 +312,10 @@ class _Checker:
             if param.default is not None:
                 seen_default = True
                 if type_name in self.type_names:
+                    # Defaults are evaluated where the skill is called: parameters are not in scope.
+                    saved, self.locals = self.locals, {}
                     self.check_value(param.default, type_name, f"default of `{param.name}`", {})
+                    self.locals = saved
             elif seen_default:
                 self.sink.add(
                     E_MISSING_DEFAULT,
@@ -340,6 +388,11 @@ class _Checker:
         self.check_counts(stmt)
 
     def check_counts(self, stmt: ir.Stmt) -> None:
+        for label in ("attempts", "cycles", "msec", "max", "success", "failure"):
+            value = getattr(stmt, label, None)
+            if isinstance(value, int) and not INT_MIN <= value <= INT_MAX:
+                self.sink.add(E_BAD_COUNT, f"{value} does not fit in a 32-bit integer", stmt.origin)
+                return
         if isinstance(stmt, ir.Retry) and not (stmt.attempts >= 1 or stmt.attempts == -1):
             self.sink.add(
                 E_BAD_COUNT,
@@ -491,7 +544,19 @@ class _Checker:
     def value_type(self, value: ir.Value) -> str | None:
         """The type of a value in the current definition, or None after reporting it unknown."""
         if isinstance(value, ir.Literal):
-            return literal_type(value.value)
+            v = value.value
+            if type(v) is int and not INT_MIN <= v <= INT_MAX:
+                self.sink.add(
+                    E_BAD_COUNT,
+                    f"{v} does not fit in a 32-bit Int",
+                    value.origin,
+                    hint=f"Int values lie in {INT_MIN}..{INT_MAX}; write a Float (e.g. `{v}.0`) for larger numbers",
+                )
+                return None
+            if isinstance(v, float) and not math.isfinite(v):
+                self.sink.add(E_BAD_COUNT, "the number is too large to represent", value.origin)
+                return None
+            return literal_type(v)
         name = value.id
         if name in self.locals:
             self.used.add(name)
@@ -546,7 +611,8 @@ class _Checker:
             shown = value.id if isinstance(value, ir.Name) else _literal_text(value.value)
             hint = None
             if expected in ("Object", "Location") and actual == "String":
-                hint = 'world symbols are bare names: write `sim_card`, not `"sim_card"`'
+                text = value.value if isinstance(value, ir.Literal) else ""
+                hint = f'world symbols are bare names: write `{text}`, not `"{text}"`'
             elif expected == "Object" and actual == "Location":
                 hint = "a location cannot be picked up; pass an `object`"
             self.sink.add(
@@ -566,6 +632,8 @@ def _literal_text(value: bool | int | float | str) -> str:
 
 
 def _article(type_name: str) -> str:
+    if type_name not in ir.BUILTIN_TYPES:
+        return f"a `{type_name}`"
     return f"an {type_name}" if type_name[:1] in "AEIOU" else f"a {type_name}"
 
 

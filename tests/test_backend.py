@@ -382,7 +382,6 @@ def test_if_without_else_lowers_to_two_children() -> None:
     assert ite is not None and [c.tag for c in ite] == ["c", "a"]
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a parameter named `ID` overwrites the SubTree's ID (`<SubTree ID=\"hello\"/>`)")
 def test_parameter_named_id_is_rejected_or_valid() -> None:
     violations = _violations_or_error(
         'action go(x: String)\nskill s(ID: String) { go(ID) }\ntask t { s("hello") }\n'
@@ -390,20 +389,17 @@ def test_parameter_named_id_is_rejected_or_valid() -> None:
     assert violations is None or violations == []
 
 
-@pytest.mark.xfail(strict=True, reason="bug: port names `name` (reserved by BT.CPP) and `_x` (must start with a letter) are accepted")
 @pytest.mark.parametrize("param", ["name", "_x"])
 def test_reserved_or_invalid_port_names_are_rejected(param: str) -> None:
     violations = _violations_or_error(f"action go({param}: Int)\ntask t {{ go(1) }}\n")
     assert violations is None or violations == []
 
 
-@pytest.mark.xfail(strict=True, reason="bug: counts beyond a C++ int are accepted (E027 expected); BT.CPP cannot convert num_attempts=\"99999999999\"")
 def test_count_out_of_int_range_is_rejected() -> None:
     violations = _violations_or_error("action a()\ntask t { retry(99999999999) { a() } }\n")
     assert violations is None or violations == []
 
 
-@pytest.mark.xfail(strict=True, reason="bug: an Int literal beyond a C++ int is accepted for an `int` port")
 def test_int_literal_out_of_range_is_rejected() -> None:
     violations = _violations_or_error("action a(n: Int)\ntask t { a(99999999999) }\n")
     assert violations is None or violations == []

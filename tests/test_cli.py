@@ -363,11 +363,7 @@ def test_every_example_compiles(example: Path) -> None:
     assert result.stderr == ""
 
 
-NOT_YET_FORMATTED = {
-    "metaworld": "stdlib_skills/metaworld.skill is not in canonical form: `skillc fmt` would flatten "
-    "its multi-line enum (moving the per-member comments below it) and join each leaf's "
-    "description onto its declaration line",
-}
+NOT_YET_FORMATTED: dict[str, str] = {}
 
 
 def _fmt_params() -> list[object]:

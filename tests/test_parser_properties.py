@@ -572,43 +572,42 @@ def test_mutated_programs_never_raise(text: str) -> None:
 # --------------------------------------------------------------------------- regressions of known bugs
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a trailing comma in a symbol list swallows the next `object`/`location`/`action` keyword as a name")
-def test_trailing_comma_before_next_declaration() -> None:
-    parse("location y, z,\nobject d\naction go()\n")
+def test_trailing_comma_in_a_symbol_list_is_a_positioned_syntax_error() -> None:
+    # `location y, z,` then `object d` is ambiguous (is `object` a symbol?), so a
+    # symbol list takes no trailing comma; the error points into the next line.
+    result = api.check_text("location y, z,\nobject d\naction go()\n", shown=SHOWN)
+    assert not result.ok
+    assert all(d.origin is not None and d.origin.line == 2 for d in result.sink.diagnostics)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a raw carriage return inside a string crashes _unquote (ast.literal_eval SyntaxError)")
-def test_raw_carriage_return_in_a_string() -> None:
+def test_raw_carriage_return_in_a_string_is_a_syntax_error() -> None:
+    # Control characters cannot be carried by XML attributes; strings spell them \n or \t.
     result = api.check_text('action a() "x\rY"\n', shown=SHOWN)
-    assert result.ok
+    assert not result.ok
+    assert result.sink.diagnostics[0].code.code == "E004"
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a control character in a string (here \\x01, \\x0c) makes lxml raise ValueError at compile")
 @pytest.mark.parametrize("char", ["\x01", "\x0c", "\x1f"])
 def test_control_character_in_a_string(char: str) -> None:
     result = api.compile_text(f'action a(x: String)\ntask t {{ a("{char}") }}\n', shown=SHOWN)
     assert not result.ok or result.xml is not None
 
 
-@pytest.mark.xfail(strict=True, reason="bug: after a skill or task, an `object`/`location`/`condition`/`action` declaration is a syntax error (the keyword lexes as a NAME)")
 @pytest.mark.parametrize("decl", ["object x", "location x", "condition c()", "action a()"])
 def test_declaration_after_a_skill(decl: str) -> None:
     parse(f"skill s() {{ succeed }}\n{decl}\n")
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a default that names another parameter is accepted, and emitted as the literal text")
 def test_default_cannot_name_a_parameter() -> None:
     text = "location here\naction go(w: Location)\nskill s(a: Location, b: Location = a) { go(a) go(b) }\n"
     assert not api.check_text(text, shown=SHOWN).ok
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a default enum member is resolved as a later parameter of the same name (false E024)")
 def test_default_is_resolved_in_the_global_scope() -> None:
     text = "enum Mode { up, down }\nlocation home\naction m(x: Mode)\naction go(w: Location)\nskill s(q: Mode = up, up: Location = home) { m(q) go(up) }\n"
     assert api.check_text(text, shown=SHOWN).ok
 
 
-@pytest.mark.xfail(strict=True, reason="bug: `1e999` parses to inf and is printed back as the name `inf` (fmt changes the program)")
 def test_float_overflow_round_trips_or_is_rejected() -> None:
     text = "action go(x: Float)\ntask t { go(1e999) }\n"
     result = api.compile_text(text, shown=SHOWN)
@@ -623,16 +622,17 @@ def test_comment_stays_in_its_block() -> None:
     assert out.index("# end of then") < out.index("} else {")
 
 
-@pytest.mark.xfail(strict=True, reason="bug: the quoted source line is wrong after a form feed / U+2028 (str.splitlines vs lark's \\n lines)")
 @pytest.mark.parametrize("separator", ["\f", "\u2028", "\r"])
 def test_quoted_line_after_unusual_line_breaks(separator: str) -> None:
-    text = f'action go(x: String)\ntask t {{ go("a{separator}b")\n    go(1)\n}}\n'
+    # The unusual break sits in a comment (strings reject control characters), so the
+    # type error on the next line must be quoted from the line the lexer counted.
+    text = f'action go(x: String)\ntask t {{ # a{separator}b\n    go(1)\n}}\n'
     result = api.check_text(text, shown=SHOWN)
     rendered = result.render()
+    assert ":3:8:" in rendered
     assert "    go(1)\n" in rendered
 
 
-@pytest.mark.xfail(strict=True, reason="bug: an unexpected end of file is placed past the last line when a string holds U+2028/\\f (text.splitlines)")
 def test_end_of_file_position_after_unusual_line_breaks() -> None:
     text = 'action go(x: String)\ntask t {\n    go("a\u2028b\fc")\n'
     result = api.check_text(text, shown=SHOWN)

@@ -78,7 +78,6 @@ def test_nul_bytes(tmp_path: Path) -> None:
     assert_refused(path, "E002")
 
 
-@pytest.mark.xfail(strict=True, reason="bug: the NUL-byte E002 points at 1:1, not at the NUL (here 2:3), and quotes the raw NUL")
 def test_nul_byte_diagnostic_points_at_the_byte(tmp_path: Path) -> None:
     path = write_bytes(tmp_path, "nul.skill", b"task t {\n  \x00 succeed }\n")
     stderr = run("check", path).stderr
@@ -152,7 +151,6 @@ def test_ten_thousand_nots_are_refused_by_check_and_compile(tmp_path: Path) -> N
     assert_refused(path, "E005", commands=("check", "compile", "lib"))
 
 
-@pytest.mark.xfail(strict=True, reason="bug: `skillc fmt` on 10,000 nested `not` raises RecursionError in format_cond (traceback)")
 def test_ten_thousand_nots_fmt(tmp_path: Path) -> None:
     path = tmp_path / "nots.skill"
     path.write_text(_nested_not(10_000), encoding="utf-8")

@@ -160,7 +160,6 @@ def test_enum_member_as_set_value_has_the_enum_type() -> None:
     assert errors("skill s() {\n    set c = red\n    move(c)\n}\n") == ["E024"]
 
 
-@pytest.mark.xfail(strict=True, reason="bug: `enum Float { … }` shadows the built-in type; ports become type=\"double\" with enum strings")
 def test_enum_named_like_a_builtin_type_is_rejected() -> None:
     assert errors("enum Float { a, b }\naction go(x: Float)\ntask t { go(a) }\n", prelude="") != []
 
@@ -288,7 +287,6 @@ def test_alias_cycle_is_reported() -> None:
     assert [d.code.code for d in result.sink.diagnostics] == ["E010", "E010"]
 
 
-@pytest.mark.xfail(strict=True, reason="bug: `alias x = cup` (an object) says `cup` \"is not defined\"; it is defined, but not callable")
 def test_alias_to_a_symbol_says_what_it_is() -> None:
     (diag,) = check("alias x = cup\n").sink.sorted()
     assert "not defined" not in diag.message
@@ -353,6 +351,5 @@ def test_check_returns_the_scope() -> None:
     assert {"cup", "table"} <= set(result.scope.symbols)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a skill named after a statement keyword (`fail`) is accepted but can never be called")
 def test_keyword_named_definition_is_rejected() -> None:
     assert errors("skill fail() { wait(1) }\n") != []

@@ -177,12 +177,23 @@ class _Printer:
         if isinstance(decl, ir.Import):
             self.emit(0, f"import {format_literal(decl.path)}", decl.origin)
         elif isinstance(decl, ir.EnumDecl):
-            self.emit(0, f"enum {decl.name} {{ {', '.join(decl.members)} }}", decl.origin)
+            one_line = f"enum {decl.name} {{ {', '.join(decl.members)} }}"
+            if len(one_line) <= ONE_LINE_LIMIT:
+                self.emit(0, one_line, decl.origin)
+            else:
+                self.emit(0, f"enum {decl.name} {{", decl.origin)
+                for chunk in _wrap(decl.members, ONE_LINE_LIMIT - len(INDENT)):
+                    self.lines.append(INDENT + chunk)
+                self.lines.append("}")
         elif isinstance(decl, ir.LeafDecl):
             text = f"{decl.kind} {decl.name}({format_params(decl.params)})"
-            if decl.description is not None:
-                text += " " + format_literal(decl.description)
-            self.emit(0, text, decl.origin)
+            if decl.description is None:
+                self.emit(0, text, decl.origin)
+            elif len(text) + 1 + len(format_literal(decl.description)) <= ONE_LINE_LIMIT:
+                self.emit(0, text + " " + format_literal(decl.description), decl.origin)
+            else:
+                self.emit(0, text, decl.origin)
+                self.lines.append(INDENT + format_literal(decl.description))
         elif isinstance(decl, ir.Alias):
             self.emit(0, f"alias {decl.name} = {decl.target}", decl.origin)
         elif isinstance(decl, ir.Primitive):
@@ -345,6 +356,22 @@ def _one_line(prim: ir.Primitive) -> str | None:
     if prim.description is None and len(text) <= ONE_LINE_LIMIT and same_line:
         return text
     return None
+
+
+def _wrap(names: tuple[str, ...], width: int) -> list[str]:
+    """Comma-separated names in lines of at most ``width`` characters (each ends with a comma)."""
+    lines: list[str] = []
+    current = ""
+    for name in names:
+        piece = f"{name},"
+        if current and len(current) + 1 + len(piece) > width:
+            lines.append(current)
+            current = piece
+        else:
+            current = f"{current} {piece}" if current else piece
+    if current:
+        lines.append(current)
+    return lines
 
 
 def _line(origin: ir.Origin) -> int:

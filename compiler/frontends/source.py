@@ -8,10 +8,10 @@ to the caller.
 
 from __future__ import annotations
 
-import ast
 import contextlib
 import functools
 import gc
+import re
 from collections.abc import Iterator
 from importlib import resources
 from typing import Any, cast
@@ -86,8 +86,6 @@ _TERMINAL_NAMES = {
     "COLON": "`:`",
     "EQUAL": "`=`",
     "SEMICOLON": "`;`",
-    "SYMBOL_KIND": "`object` or `location`",
-    "LEAF_KIND": "`condition` or `action`",
     "$END": "the end of the file",
 }
 
@@ -127,8 +125,16 @@ def _origin_from(path: str, line: int, col: int, end_line: int, end_col: int) ->
 def parse_module(text: str, path: str, sink: DiagnosticSink) -> ir.Module | None:
     """Parse one file's text into an IR module, or None after reporting errors."""
     sink.sources[path] = text
-    if "\x00" in text:
-        sink.add(E_ENCODING, "the file contains NUL bytes: it looks binary", ir.Origin(path, 1, 1))
+    nul = text.find("\x00")
+    if nul >= 0:
+        line = text.count("\n", 0, nul) + 1
+        col = nul - (text.rfind("\n", 0, nul) + 1) + 1
+        sink.add(
+            E_ENCODING,
+            "the file contains a NUL byte: it looks binary",
+            ir.Origin(path, line, col, line, col + 1),
+            hint="skill files are UTF-8 text",
+        )
         return None
     depth_error = _nesting_error(text, path)
     if depth_error is not None:
@@ -176,14 +182,16 @@ def _report_syntax(err: UnexpectedInput, text: str, path: str, sink: DiagnosticS
     if isinstance(err, UnexpectedToken):
         tok = err.token
         if tok.type == "$END":
-            found = "the end of the file"
-            lines = text.splitlines() or [""]
+            found = "end of file"
+            lines = text.rstrip("\n").split("\n")
             line, col = len(lines), len(lines[-1]) + 1
             end = col
         else:
             found = f"`{tok.value}`"
             end = col + max(len(str(tok.value)), 1)
         message = f"unexpected {found}; expected {_expected(set(err.expected))}"
+        if tok.type == "$END":
+            message = f"unexpected end of file; expected {_expected(set(err.expected))}"
         origin = _origin_from(path, line, col, line, end)
     elif isinstance(err, UnexpectedCharacters):
         pos = err.pos_in_stream or 0
@@ -236,11 +244,12 @@ def _nesting_error(text: str, path: str) -> ir.Origin | None:
     return None
 
 
+_UNESCAPE = {'"': '"', "\\": "\\", "n": "\n", "t": "\t"}
+
+
 def _unquote(token: str) -> str:
-    # The grammar admits only \" \\ \n \t escapes, which Python's literal syntax reads the same way.
-    value = ast.literal_eval(token)
-    assert isinstance(value, str)
-    return value
+    """The value of a STRING token (the grammar admits only the escapes \\" \\\\ \\n \\t)."""
+    return re.sub(r"\\(.)", lambda m: _UNESCAPE[m.group(1)], token[1:-1])
 
 
 class _Block:
@@ -305,7 +314,10 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
         members = tuple(str(t) for t in c[1]) if c[1] is not None else ()
         return ir.EnumDecl(str(c[0]), members, origin=self._t(c[0]))
 
-    def name_list(self, c: list[Token]) -> list[Token]:
+    def enum_members(self, c: list[Token]) -> list[Token]:
+        return list(c)
+
+    def symbol_names(self, c: list[Token]) -> list[Token]:
         return list(c)
 
     def symbol_decl(self, c: list[Any]) -> list[ir.SymbolDecl]:
@@ -575,29 +587,13 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
 
     # ---- conditions
     def paren(self, c: list[Any]) -> ir.Cond:
-        # Marked so that `(a and b) and c` keeps its nesting instead of flattening.
-        inner = c[1]
-        if isinstance(inner, ir.And | ir.Or):
-            span = self._span(c[0], c[2])
-            return type(inner)(
-                inner.operands,
-                origin=ir.Origin(
-                    span.source, span.line, span.col, span.end_line, span.end_col, "source", "paren"
-                ),
-            )
-        return inner  # type: ignore[no-any-return]
+        return c[1]  # type: ignore[no-any-return]
 
     def or_(self, c: list[Any]) -> ir.Or:
-        left, right = c
-        flat = isinstance(left, ir.Or) and left.origin.detail != "paren"
-        ops = (*left.operands, right) if flat else (left, right)
-        return ir.Or(ops, origin=self._join(left.origin, right.origin))
+        return ir.Or(tuple(c), origin=self._join(c[0].origin, c[-1].origin))
 
     def and_(self, c: list[Any]) -> ir.And:
-        left, right = c
-        flat = isinstance(left, ir.And) and left.origin.detail != "paren"
-        ops = (*left.operands, right) if flat else (left, right)
-        return ir.And(ops, origin=self._join(left.origin, right.origin))
+        return ir.And(tuple(c), origin=self._join(c[0].origin, c[-1].origin))
 
     def not_(self, c: list[Any]) -> ir.Not:
         return ir.Not(c[1], origin=self._join(self._t(c[0]), c[1].origin))

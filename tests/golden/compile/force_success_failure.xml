@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<root BTCPP_format="4" main_tree_to_execute="force">
-  <BehaviorTree ID="force">
+<root BTCPP_format="4" main_tree_to_execute="forced">
+  <BehaviorTree ID="forced">
     <Sequence>
       <ForceSuccess>
         <optional_step/>
@@ -16,6 +16,6 @@
   <TreeNodesModel>
     <Action ID="doomed_step"/>
     <Action ID="optional_step"/>
-    <SubTree ID="force"/>
+    <SubTree ID="forced"/>
   </TreeNodesModel>
 </root>
