@@ -10,11 +10,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import ir
-from .diagnostics import E_MAIN, E_NESTING, W_EMPTY_LIBRARY, DiagnosticSink, suggest
+from .diagnostics import E_MAIN, E_NESTING, E_TOO_LARGE, W_EMPTY_LIBRARY, DiagnosticSink, suggest
 from .frontends.btcpp_xml import DecompileResult
 from .frontends.loader import load_program, program_from_text
-from .frontends.source import no_cyclic_gc
-from .typecheck import Scope, check_program
+from .frontends.source import MAX_SOURCE_BYTES, no_cyclic_gc
+from .typecheck import Scope, build_scope, check_program
 
 
 @dataclass
@@ -41,6 +41,10 @@ class CompileResult(Result):
 
     xml: str | None = None
     main: str | None = None
+    optimized: ir.Program | None = None
+    """The program after the passes of ``level`` (None at -O0)."""
+    ir_dumps: list[str] = field(default_factory=list)
+    """`.skill` source of the IR after the ``dump_after`` pass (for ``--dump-ir-after``)."""
 
 
 @no_cyclic_gc()
@@ -60,6 +64,13 @@ def check_path(path: Path) -> Result:
 def check_text(text: str, shown: str = "<input>", base_dir: Path | None = None) -> Result:
     """Parse and check source text (imports resolve from ``base_dir``)."""
     result = Result()
+    if len(text) > MAX_SOURCE_BYTES:
+        result.sink.add(
+            E_TOO_LARGE,
+            f"the input is larger than {MAX_SOURCE_BYTES // 2**20} MiB",
+            ir.Origin(shown),
+        )
+        return result
     try:
         result.program = program_from_text(text, shown, result.sink, base_dir)
         if result.program is not None:
@@ -104,8 +115,10 @@ def choose_main(
 
 
 @no_cyclic_gc()
-def compile_program(result: CompileResult, main: str | None) -> CompileResult:
-    """Lower a checked program to XML inside ``result``."""
+def compile_program(
+    result: CompileResult, main: str | None, level: int = 0, dump_after: str | None = None
+) -> CompileResult:
+    """Optimise (``level`` 0–2, see ``docs/optimiser.md``) and lower a checked program to XML."""
     from .backends.btcpp_xml import emit_xml
 
     if result.program is None or result.scope is None or not result.ok:
@@ -114,7 +127,17 @@ def compile_program(result: CompileResult, main: str | None) -> CompileResult:
     if not result.ok:
         return result
     try:
-        result.xml = emit_xml(result.program, result.scope, chosen).decode("utf-8")
+        program, scope = result.program, result.scope
+        if level > 0 or dump_after is not None:
+            from .passes import optimize
+
+            keep = () if chosen is None else (chosen,)
+            program = optimize(
+                program, level, dump_after, keep=keep, on_dump=result.ir_dumps.append
+            )
+            scope = build_scope(program, DiagnosticSink())
+            result.optimized = program
+        result.xml = emit_xml(program, scope, chosen).decode("utf-8")
     except RecursionError:
         result.sink.add(
             E_NESTING, "the program is nested too deeply", ir.Origin(result.program.root)
@@ -124,21 +147,28 @@ def compile_program(result: CompileResult, main: str | None) -> CompileResult:
 
 
 @no_cyclic_gc()
-def compile_path(path: Path, main: str | None = None) -> CompileResult:
-    """Compile a `.skill` file to BehaviorTree.CPP v4 XML text."""
+def compile_path(
+    path: Path, main: str | None = None, level: int = 0, dump_after: str | None = None
+) -> CompileResult:
+    """Compile a `.skill` file to BehaviorTree.CPP v4 XML text (``-O<level>``)."""
     checked = check_path(path)
     result = CompileResult(sink=checked.sink, program=checked.program, scope=checked.scope)
-    return compile_program(result, main)
+    return compile_program(result, main, level, dump_after)
 
 
 @no_cyclic_gc()
 def compile_text(
-    text: str, main: str | None = None, shown: str = "<input>", base_dir: Path | None = None
+    text: str,
+    main: str | None = None,
+    shown: str = "<input>",
+    base_dir: Path | None = None,
+    level: int = 0,
+    dump_after: str | None = None,
 ) -> CompileResult:
-    """Compile source text to XML text."""
+    """Compile source text to XML text (``-O<level>``)."""
     checked = check_text(text, shown, base_dir)
     result = CompileResult(sink=checked.sink, program=checked.program, scope=checked.scope)
-    return compile_program(result, main)
+    return compile_program(result, main, level, dump_after)
 
 
 def decompile_path(path: Path) -> DecompileResult:

@@ -16,6 +16,7 @@ import click
 
 from . import api
 from .diagnostics import DiagnosticSink
+from .passes import PASS_NAMES, PASSES, passes_at
 
 EXIT_OK, EXIT_DIAGNOSTICS, EXIT_USAGE = 0, 1, 2
 
@@ -99,14 +100,37 @@ def check(files: tuple[Path, ...]) -> None:
     type=click.Path(path_type=Path, dir_okay=False),
     help="Write the XML here (atomically) instead of stdout.",
 )
-def compile_command(file: Path, main: str | None, output: Path | None) -> None:
+@click.option(
+    "-O",
+    "level",
+    type=click.IntRange(0, 2),
+    default=0,
+    show_default=True,
+    metavar="LEVEL",
+    help="Optimise: -O0 none (the XML mirrors the source), -O1 structural passes, -O2 all.",
+)
+@click.option(
+    "--dump-ir-after",
+    "dump_after",
+    type=click.Choice(PASS_NAMES),
+    help="Print the IR as .skill source to stderr after each run of this pass.",
+)
+def compile_command(
+    file: Path, main: str | None, output: Path | None, level: int, dump_after: str | None
+) -> None:
     """Compile FILE to BehaviorTree.CPP v4 XML.
 
     Every skill, primitive and task the file defines or uses becomes a
     <BehaviorTree>; <TreeNodesModel> declares every leaf and subtree with typed
-    ports.  The output is deterministic.
+    ports.  The output is deterministic.  -O1/-O2 run the optimiser first
+    (docs/optimiser.md); -O0, the default, gives the unoptimised tree.
     """
-    result = api.compile_path(file, main)
+    if dump_after is not None and dump_after not in [p.name for p in passes_at(level)]:
+        needed = next(p.level for p in PASSES if p.name == dump_after)
+        raise click.UsageError(f"--dump-ir-after {dump_after}: that pass runs at -O{needed}")
+    result = api.compile_path(file, main, level, dump_after)
+    for dump in result.ir_dumps:
+        sys.stderr.write(dump)
     _report(result.sink)
     if not result.ok or result.xml is None:
         sys.exit(EXIT_DIAGNOSTICS)
@@ -215,6 +239,21 @@ def _install_optional_commands() -> None:
         pass
     else:
         cli.add_command(run_command, "run")
+    # Learning from demonstration: imported unconditionally, so that a broken module fails
+    # loudly (its heavy dependencies, scikit-learn and pyeda, load only when a command runs).
+    from .learning.cli import demo_group, learn_command
+
+    cli.add_command(learn_command, "learn")
+    cli.add_command(demo_group, "demo")
+    # Teaching by dialogue: a broken import must fail loudly, not hide the command.
+    from .frontends.dialogue.cli import teach_command
+
+    cli.add_command(teach_command, "teach")
+    # Natural-language understanding: imported unconditionally so that a broken module fails
+    # loudly; torch and transformers load only inside its commands.
+    from .frontends.nlu.cli import nlu
+
+    cli.add_command(nlu, "nlu")
 
 
 _install_optional_commands()

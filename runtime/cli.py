@@ -10,6 +10,7 @@ error; 2 on a usage error (click's convention).
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 from typing import IO, Any, NoReturn
 
@@ -82,6 +83,14 @@ def _summary(result: RunResult, world: World, goals: list[GoalReport | str]) -> 
 @click.option("--goal", "goals", multiple=True, metavar="NAME",
               help="check this task's success after the run (repeatable)")
 @click.option("--main", "main_tree", metavar="TREE", help="the tree (or task) to execute")
+@click.option("--live", type=click.IntRange(0, 65535), is_flag=False, flag_value=8765,
+              default=None, metavar="[PORT]",
+              help="serve the live view on http://127.0.0.1:PORT/ while it runs (default 8765; "
+                   "0 picks a free port)")
+@click.option("--speed", type=click.FloatRange(min=0), default=None,
+              help="real-time factor with --live (default 1; 0 = as fast as possible)")
+@click.option("--live-linger", type=click.FloatRange(min=0), default=0.0, show_default=True,
+              help="seconds to keep serving the live view after the run")
 def run_command(
     file: Path,
     world_name: str,
@@ -91,6 +100,9 @@ def run_command(
     max_ticks: int,
     goals: tuple[str, ...],
     main_tree: str | None,
+    live: int | None = None,
+    speed: float | None = None,
+    live_linger: float = 0.0,
 ) -> None:
     """Run FILE (.xml, or .skill compiled on the fly) in a world."""
     if not _known_world(world_name):
@@ -108,9 +120,28 @@ def run_command(
     except WorldError as exc:
         render = getattr(exc, "render", None)
         _fail(render() if callable(render) else f"{file}: error: {exc}")
+    live_view = None
+    if live is not None:
+        from .liveview import LiveServer, LiveView
+
+        live_view = LiveView(title=f"skillc run {file}")
+        live_view.set_library_document(doc, str(file))
+        try:
+            server = LiveServer(live_view, port=live).start()
+        except OSError as exc:
+            world.close()
+            _fail(f"{file}: error: cannot serve the live view on port {live}: "
+                  f"{exc.strerror or exc}")
+        click.echo(f"live view: {server.url}", err=True)
     try:
-        _run(file, doc, world, loader_main, trace_out, max_ticks, goals)
+        _run(file, doc, world, loader_main, trace_out, max_ticks, goals,
+             live_view, 1.0 if speed is None else speed)
     finally:
+        if live_view is not None:
+            import time
+
+            time.sleep(live_linger)
+            server.stop()
         try:
             world.close()
         except Exception as exc:  # closing must not hide the run's outcome
@@ -118,13 +149,18 @@ def run_command(
 
 
 def _run(file: Path, doc: Document, world: World, main: str | None, trace_out: str | None,
-         max_ticks: int, goals: tuple[str, ...]) -> None:
+         max_ticks: int, goals: tuple[str, ...], live_view: Any = None,
+         speed: float = 1.0) -> None:
     try:
         tree = build_tree(doc, world, main=main, trace=trace_out is not None)
     except LoadError as exc:
         _fail(exc.render())
     try:
-        result = run(tree, world, max_ticks)
+        if live_view is not None:
+            result = live_view.run(tree, world, label=tree.main, max_ticks=max_ticks,
+                                   speed=speed, document=doc)
+        else:
+            result = run(tree, world, max_ticks)
     except WorldError as exc:
         _fail(f"{file}: error: the world failed: {exc}")
     reports: list[GoalReport | str] = []
@@ -141,7 +177,7 @@ def _run(file: Path, doc: Document, world: World, main: str | None, trace_out: s
     summary_to_stderr = trace_out == "-"
     if trace_out is not None and result.trace is not None:
         if trace_out == "-":
-            _write_trace(result.trace, click.get_text_stream("stdout"))
+            _write_trace(result.trace, sys.stdout)
         else:
             try:
                 with open(trace_out, "w", encoding="utf-8") as fh:

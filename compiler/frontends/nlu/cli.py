@@ -1,0 +1,280 @@
+"""`skillc nlu …`: generate data, train, evaluate, parse, find synonymous skills.
+
+This module imports without torch; commands that need the ``nlu`` extra say
+so ("install the nlu extra: pip install 'skillc[nlu]'") and exit 1.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections import Counter
+from collections.abc import Callable
+from functools import wraps
+from pathlib import Path
+from typing import Any, TypeVar
+
+import click
+
+from .api import INTENTS, NluError, NluUnavailable, require_extra
+from .paths import default_model_dir, default_synonyms_path
+
+EXIT_FAILED = 1
+F = TypeVar("F", bound=Callable[..., Any])
+DIR = click.Path(path_type=Path, file_okay=False)
+
+
+def _fail(message: str) -> None:
+    click.echo(f"error: {message}", err=True)
+    sys.exit(EXIT_FAILED)
+
+
+def needs_torch(func: F) -> F:
+    """Check the extra first; turn NLU errors into a message and exit status 1."""
+
+    @wraps(func)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            require_extra()
+            return func(*args, **kwargs)
+        except NluUnavailable as err:
+            _fail(str(err))
+        except NluError as err:
+            _fail(str(err))
+
+    return wrapper  # type: ignore[return-value]
+
+
+@click.group("nlu")
+def nlu() -> None:
+    """Natural-language understanding for teaching by dialogue (NL2BT stage I).
+
+    A JointBERT (intent + BIO slots) fine-tuned from all-MiniLM-L6-v2 on
+    generated 3C-assembly utterances, and the synonymous-skill module.
+    Models live in $SKILLC_HOME/nlu-model (default ~/.skillc/nlu-model).
+
+    \b
+    Examples:
+      skillc nlu data --seed 0 -o nlu-data
+      skillc nlu train
+      skillc nlu eval
+      skillc nlu parse "transfer the FFC to the platform" "that's it"
+      skillc nlu synonym "grab the sim card" --skill grab --candidate pick --candidate push
+    """
+
+
+@nlu.command()
+@click.option("--seed", default=0, show_default=True, help="Generator seed (same seed, same splits).")
+@click.option("--size", default=8015, show_default=True, help="Number of utterances in all.")
+@click.option("--language", default="en", show_default=True)
+@click.option("-o", "--output", "output", type=DIR, required=True, help="Directory for the JSONL files.")
+def data(seed: int, size: int, language: str, output: Path) -> None:
+    """Generate the labelled data set: OUTPUT/{train,dev,test}.jsonl.
+
+    Each line: {"text", "intent", "slots": [{"label", "start", "end", "value"}],
+    "words", "tags"} (BIO tags per word).  Needs no torch.
+    """
+    from .data import generate, write_dataset
+
+    try:
+        dataset = generate(seed, size, language)
+    except ValueError as err:
+        _fail(str(err))
+    write_dataset(dataset, output, language)
+    for name in ("train", "dev", "test"):
+        split = dataset.split(name)
+        counts = Counter(e.intent for e in split)
+        detail = ", ".join(f"{i} {counts[i]}" for i in INTENTS if counts[i])
+        click.echo(f"{output / (name + '.jsonl')}: {len(split)} utterances ({detail})")
+
+
+@nlu.command()
+@click.option("--data", "data_dir", type=DIR, help="Splits written by `skillc nlu data` (default: generate).")
+@click.option("--epochs", default=2, show_default=True)
+@click.option("--out", "out", type=DIR, help="Model directory (default: $SKILLC_HOME/nlu-model).")
+@click.option("--seed", default=0, show_default=True, help="Seed of the data (when generated) and of training.")
+@click.option("--batch-size", default=32, show_default=True)
+@click.option("--lr", default=1.5e-4, show_default=True, help="Encoder learning rate.")
+@click.option("--max-steps", type=int, default=None, help="Stop after this many steps.")
+@click.option("--language", default="en", show_default=True)
+@click.option("--quiet", is_flag=True, help="No progress bar.")
+@needs_torch
+def train(
+    data_dir: Path | None,
+    epochs: int,
+    out: Path | None,
+    seed: int,
+    batch_size: int,
+    lr: float,
+    max_steps: int | None,
+    language: str,
+    quiet: bool,
+) -> None:
+    """Fine-tune JointBERT on the CPU and save it (weights, config, label maps, tokenizer)."""
+    from .data import load_or_generate
+    from .training import TrainConfig
+    from .training import train as run_training
+
+    try:
+        dataset = load_or_generate(data_dir, seed, language)
+    except (OSError, ValueError) as err:
+        _fail(str(err))
+    target = out or default_model_dir()
+    info = {"source": str(data_dir) if data_dir else "generated", "seed": seed,
+            "sizes": {n: len(dataset.split(n)) for n in ("train", "dev", "test")}}
+    config = TrainConfig(epochs=epochs, batch_size=batch_size, lr=lr, seed=seed, max_steps=max_steps)
+    result = run_training(dataset, target, config, language=language, progress=not quiet,
+                          data_info=info)
+    click.echo(f"saved {target} ({result.seconds:.0f} s of training)")
+    if result.test is not None:
+        _print_report("test", result.test)
+
+
+def _print_report(name: str, report: Any) -> None:
+    click.echo(
+        f"{name}: {report.n} utterances  intent accuracy {report.intent_accuracy:.4f}  "
+        f"slot F1 {report.slot_f1:.4f}  sentence accuracy {report.sentence_accuracy:.4f}"
+    )
+
+
+@nlu.command("eval")
+@click.option("--model", "model_dir", type=DIR, help="Model directory (default: the trained one).")
+@click.option("--data", "data_dir", type=DIR, help="Splits to read (default: regenerate from the model's data seed).")
+@click.option("--split", default="test", show_default=True, type=click.Choice(["train", "dev", "test"]))
+@click.option("--robustness/--no-robustness", default=True, show_default=True,
+              help="Also score the hand-written utterances the generator never produces.")
+@click.option("--errors", default=0, show_default=True, help="Show this many misparsed utterances.")
+@click.option("--json", "as_json", is_flag=True, help="Print the figures as JSON.")
+@needs_torch
+def eval_command(
+    model_dir: Path | None, data_dir: Path | None, split: str, robustness: bool, errors: int, as_json: bool
+) -> None:
+    """Intent accuracy, slot span F1 (exact match) and sentence accuracy on a split."""
+    from .data import load_or_generate
+    from .inference import JointBertParser
+    from .language import get_language
+    from .metrics import evaluate
+
+    parser = JointBertParser.load(model_dir)
+    language = str(parser.meta.get("language", "en"))
+    seed = int(parser.meta.get("data", {}).get("seed", 0))
+    try:
+        dataset = load_or_generate(data_dir, seed, language)
+    except (OSError, ValueError) as err:
+        _fail(str(err))
+    examples = dataset.split(split)
+    report = evaluate(examples, parser.parse_many([e.text for e in examples]), keep_errors=errors)
+    result: dict[str, Any] = {split: report.as_json()}
+    extra = None
+    if robustness:
+        path = get_language(language).robustness_set
+        hand = _read_robustness(path)
+        parses = parser.parse_many([h["text"] for h in hand])
+        right = [p.intent == h["intent"] and p.slots == h["slots"] for h, p in zip(hand, parses, strict=True)]
+        extra = {"n": len(hand), "right": sum(right),
+                 "wrong": [{"expected": h, "got": p.as_json()}
+                           for h, p, ok in zip(hand, parses, right, strict=True) if not ok]}
+        result["robustness"] = extra
+    if as_json:
+        click.echo(json.dumps(result, indent=2))
+        return
+    _print_report(split, report)
+    by_label = report.as_json()["slot_f1_by_label"]
+    click.echo("slot F1 by label: " + ", ".join(f"{k} {v:.4f}" for k, v in by_label.items()))
+    for example, parse in report.errors[:errors]:
+        click.echo(f"  {example.text!r}: expected {example.intent} {example.slots()}, "
+                   f"got {parse.intent} {parse.slots}")
+    if extra is not None:
+        click.echo(f"hand-written robustness set: {extra['right']}/{extra['n']} right")
+        for wrong in extra["wrong"][: errors or 0]:
+            click.echo(f"  {json.dumps(wrong)}")
+
+
+def _read_robustness(path: Path) -> list[dict[str, Any]]:
+    rows = []
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if line.strip() and not line.startswith("#"):
+            rows.append(json.loads(line))
+    return rows
+
+
+@nlu.command()
+@click.argument("texts", nargs=-1, required=True)
+@click.option("--model", "model_dir", type=DIR, help="Model directory (default: the trained one).")
+@needs_torch
+def parse(texts: tuple[str, ...], model_dir: Path | None) -> None:
+    """Print {"text", "intent", "slots"} as one JSON object per line for each TEXT."""
+    from .api import load_parser
+
+    parser = load_parser(model_dir)
+    for result in parser.parse_many(list(texts)):
+        click.echo(json.dumps(result.as_json(), ensure_ascii=False))
+
+
+@nlu.command()
+@click.argument("text")
+@click.option("--skill", "span", required=True, help="The skill name as it occurs in TEXT.")
+@click.option("--candidate", "candidates", multiple=True, required=True,
+              help="A library skill name (repeatable).")
+@click.option("--layer", type=int, default=None, help="Encoder layer (default: calibrated, else 1).")
+@click.option("--threshold", type=float, default=None, help="Cosine threshold (default: calibrated, else 0.465).")
+@needs_torch
+def synonym(text: str, span: str, candidates: tuple[str, ...], layer: int | None, threshold: float | None) -> None:
+    """Score library skills as synonyms of the skill SPAN in TEXT (pretrained encoder)."""
+    from .api import load_synonym_model
+
+    try:
+        model = load_synonym_model(layer=layer, threshold=threshold)
+        scores = model.scores(text, span, candidates)
+    except (ValueError, FileNotFoundError) as err:
+        _fail(str(err))
+    best = max(scores, key=lambda n: scores[n]) if scores else None
+    match = best if best is not None and scores[best] >= model.threshold else None
+    click.echo(json.dumps({"scores": scores, "match": match}))
+
+
+@nlu.command("calibrate-synonyms")
+@click.argument("pairs", required=False, type=click.Path(path_type=Path, dir_okay=False, exists=True))
+@click.option("-o", "--output", type=click.Path(path_type=Path, dir_okay=False),
+              help="Where to save the choice (default: $SKILLC_HOME/nlu-synonyms.json).")
+@click.option("--no-save", is_flag=True, help="Only print the table.")
+@click.option("--json", "as_json", is_flag=True, help="Print the full result as JSON.")
+@click.option("--language", default="en", show_default=True)
+@needs_torch
+def calibrate_synonyms(
+    pairs: Path | None, output: Path | None, no_save: bool, as_json: bool, language: str
+) -> None:
+    """Choose the layer and threshold by F1 on PAIRS (default: the shipped pairs.tsv).
+
+    PAIRS is tab-separated: instruction, skill span, candidate, 1/0.  Prints the
+    best F1 of each layer and of a mean-pooled-sentence baseline (NL2BT Fig. 6).
+    """
+    from .language import get_language
+    from .synonyms import BertSynonymModel, calibrate, read_pairs, write_calibration
+
+    try:
+        path = pairs or get_language(language).synonym_pairs
+        labelled = read_pairs(path)
+        model = BertSynonymModel.load(language=language)
+        result = calibrate(model, labelled)
+    except (ValueError, OSError) as err:
+        _fail(str(err))
+    if as_json:
+        click.echo(json.dumps(result.as_json(), indent=2))
+    else:
+        click.echo(f"{len(labelled)} pairs from {path}")
+        click.echo(f"{'layer':>8}  {'best F1':>7}  {'threshold':>9}  {'precision':>9}  {'recall':>6}  "
+                   f"{'5-fold F1':>9}  {'F1@0.465':>8}  {'top-1':>5}")
+        for row in result.rows:
+            click.echo(f"{row['layer']:>8}  {row['f1']:>7.4f}  {row['threshold']:>9.4f}  "
+                       f"{row['precision']:>9.4f}  {row['recall']:>6.4f}  {row['cv_f1']:>9.4f}  "
+                       f"{row['f1_at_paper_threshold']:>8.4f}  {row['top1']:>5.3f}")
+        click.echo("top-1: how often a sentence's best-scoring candidate is a synonym")
+        click.echo("F1 by threshold (Fig. 6):")
+        click.echo(f"{'layer':>8}  " + " ".join(f"{t:>4}" for t in result.rows[0]["curve"]))
+        for row in result.rows:
+            click.echo(f"{row['layer']:>8}  " + " ".join(f"{v:4.2f}" for v in row["curve"].values()))
+        click.echo(f"chosen: layer {result.layer}, threshold {result.threshold} (F1 {result.f1:.4f})")
+    if not no_save:
+        saved = write_calibration(result, output or default_synonyms_path())
+        click.echo(f"saved {saved}", err=as_json)

@@ -1,0 +1,1 @@
+"""One subpackage per natural language; each defines ``LANGUAGE`` (see ``language.py``)."""

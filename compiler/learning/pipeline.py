@@ -1,0 +1,327 @@
+"""``skillc learn``: demonstrations → CART → rules → minimiser → IR → `.skill` (and XML).
+
+:func:`learn` runs BT-Espresso end to end and returns everything it made,
+with timings; :func:`learn_path` reads the file first.  Nothing here raises
+for bad input: problems are diagnostics in ``result.sink``.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .. import ir
+from ..backends.skill_source import format_module
+from ..diagnostics import W_DEMO_CONFLICT, W_DEMO_NO_FINAL, W_MINIMIZER_GAVE_UP, DiagnosticSink
+from ..frontends.demos import Demonstrations, read_demos
+from . import cart
+from .build import SHAPES, Vocabulary, class_order, learned_module, policy_statement
+from .features import DEFAULT_HISTORY, DONE, FeatureSpace, encode, feature_space
+from .minimize import DEFAULT_TIME_LIMIT, METHODS, MinimizationTimeout, minimize
+
+
+DONT_CARE: tuple[str, ...] = ("auto", "none", "unseen")
+"""The don't-care modes of :class:`LearnOptions`."""
+
+EXACT_FEATURE_LIMIT = 16
+"""Up to this many boolean features the learned tree equals the decision tree on every state."""
+
+UNSEEN_STATE_LIMIT = 1000
+"""``auto`` uses unseen states as don't-cares only up to this many distinct demonstrated states:
+the minimiser's OFF-set is then one minterm per demonstrated state, and Espresso computes the
+don't-care set as the complement of ON and OFF, which grows quickly with them.  (Teaching by
+demonstration gives a few dozen distinct states; large data sets are better served by the
+tree's own regions, which are few big cubes.)"""
+
+
+@dataclass(frozen=True)
+class LearnOptions:
+    """How to learn (the options of ``skillc learn``)."""
+
+    minimizer: str = "espresso"
+    shape: str = "fallback"
+    history: int = DEFAULT_HISTORY
+    name: str = "learned"
+    seed: int = 0
+    time_limit: float | None = DEFAULT_TIME_LIMIT
+    max_decisions: int | None = None
+    """The episode skill's ``max``; default three times the longest episode, at least 10."""
+    dont_care: str = "auto"
+    """``none``: every learned condition equals the decision tree's everywhere; ``unseen``:
+    states never demonstrated are don't-cares of the minimiser; ``auto``: ``unseen`` for the
+    fallback shape when there are more than :data:`EXACT_FEATURE_LIMIT` boolean features and at
+    most :data:`UNSEEN_STATE_LIMIT` distinct demonstrated states."""
+
+    def __post_init__(self) -> None:
+        if self.minimizer not in METHODS:
+            raise ValueError(f"unknown minimiser {self.minimizer!r}; known: {', '.join(METHODS)}")
+        if self.shape not in SHAPES:
+            raise ValueError(f"unknown shape {self.shape!r}; known: {', '.join(SHAPES)}")
+        if self.history < 0:
+            raise ValueError("history must be at least 0")
+        if self.dont_care not in DONT_CARE:
+            raise ValueError(f"unknown don't-care mode {self.dont_care!r}; known: {', '.join(DONT_CARE)}")
+
+
+@dataclass
+class LearnResult:
+    """What :func:`learn` made."""
+
+    sink: DiagnosticSink
+    options: LearnOptions
+    demos: Demonstrations | None = None
+    space: FeatureSpace | None = None
+    x: Any = None
+    labels: list[str] = field(default_factory=list)
+    classifier: Any = None
+    rules: cart.Rules | None = None
+    dnfs: dict[int, list[str]] = field(default_factory=dict)
+    vocab: Vocabulary | None = None
+    module: ir.Module | None = None
+    source: str | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+    gave_up: list[str] = field(default_factory=list)
+    """Classes for which the exact minimiser gave up (Espresso's cover was used)."""
+    variables: tuple[cart.Predicate, ...] = ()
+    """The variables of :attr:`dnfs`: the tree's predicates, plus the boolean world features in unseen mode."""
+    unseen_dont_care: bool = False
+    """Whether states never demonstrated were don't-cares (see :attr:`LearnOptions.dont_care`)."""
+
+    @property
+    def ok(self) -> bool:
+        """True when no error was reported."""
+        return not self.sink.has_errors
+
+
+def learn_path(
+    path: Path,
+    options: LearnOptions = LearnOptions(),
+    imports: tuple[str, ...] = (),
+    shown: str | None = None,
+) -> LearnResult:
+    """Read a demonstration file and learn from it."""
+    sink = DiagnosticSink()
+    t0 = time.perf_counter()
+    demos = read_demos(path, sink, imports, shown=shown)
+    result = LearnResult(sink, options)
+    result.timings["read"] = time.perf_counter() - t0
+    if demos is None:
+        return result
+    return learn(demos, options, result)
+
+
+def learn(
+    demos: Demonstrations, options: LearnOptions = LearnOptions(), result: LearnResult | None = None
+) -> LearnResult:
+    """BT-Espresso on checked demonstrations."""
+    if result is None:
+        result = LearnResult(DiagnosticSink(), options)
+    result.demos = demos
+    sink = result.sink
+    t = time.perf_counter()
+    space = feature_space(demos, options.history)
+    x, labels, steps = encode(demos, space)
+    result.space, result.x, result.labels = space, x, labels
+    _report_conflicts(x, labels, steps, demos, sink)
+    if not demos.has_final_states:
+        sink.add(
+            W_DEMO_NO_FINAL,
+            "no episode ends with a final state (`\"action\": null`), so the learned file has "
+            f"no `{options.name}_episode` skill that knows when to stop",
+            ir.Origin(demos.path),
+            hint="end each episode with the state reached, its action null",
+        )
+    result.timings["features"] = time.perf_counter() - t
+
+    t = time.perf_counter()
+    clf = cart.fit(x, labels, options.seed)
+    result.classifier = clf
+    result.timings["fit"] = time.perf_counter() - t
+
+    t = time.perf_counter()
+    rules = cart.extract_rules(clf, space, x)
+    result.rules = rules
+    result.timings["rules"] = time.perf_counter() - t
+
+    t = time.perf_counter()
+    order = class_order(rules, demos)
+    result.unseen_dont_care = _use_unseen(options, space, x)
+    _minimise(result, order)
+    result.timings["minimize"] = time.perf_counter() - t
+
+    t = time.perf_counter()
+    vocab = Vocabulary(space, rules, dict(demos.actions), options.history > 0, result.variables)
+    result.vocab = vocab
+    policy = policy_statement(vocab, result.dnfs, options.shape, order)
+    done_index = rules.classes.index(DONE) if DONE in rules.classes else None
+    done = vocab.dnf(result.dnfs[done_index]) if done_index is not None else None
+    longest = max((len(e) for e in demos.episodes.values()), default=1)
+    max_decisions = options.max_decisions or max(10, 3 * longest)
+    module = learned_module(
+        demos=demos,
+        vocab=vocab,
+        policy=policy,
+        done=done,
+        name=options.name,
+        max_decisions=max_decisions,
+        path=f"{options.name}.skill",
+    )
+    result.module = module
+    result.source = _header(result) + "\n" + format_module(module)
+    result.timings["build"] = time.perf_counter() - t
+    return result
+
+
+def _use_unseen(options: LearnOptions, space: FeatureSpace, x: Any) -> bool:
+    if options.dont_care == "auto":
+        booleans = sum(1 for c in space.columns if not c.numeric)
+        distinct = len({row.tobytes() for row in x}) if booleans > EXACT_FEATURE_LIMIT else 0
+        return (
+            options.shape == "fallback"
+            and booleans > EXACT_FEATURE_LIMIT
+            and distinct <= UNSEEN_STATE_LIMIT
+        )
+    return options.dont_care == "unseen"
+
+
+def _minimise(result: LearnResult, order: list[int]) -> None:
+    """One minimised DNF per class, into ``result.dnfs``.
+
+    The decision tree's leaves give each class's region; with ``none`` they
+    are kept as they are (Algorithm 1's paths).  Otherwise the minimiser gets:
+
+    * exact mode: ON = the class's leaves, OFF = every other leaf (so the
+      condition equals the tree's on every state);
+    * unseen mode: ON = the class's leaves, OFF = the demonstrated states
+      the tree gives other classes, everything else don't-care (a leaf
+      holds no demonstrated state of another class, so the leaves are a
+      valid start, and far fewer cubes than the demonstrated states; for the
+      parallel shape, whose OFF-sets grow with the covers already chosen,
+      ON = the class's demonstrated states).  The
+      variables are then the tree's predicates and every boolean world
+      feature: a condition may test any world predicate that tells the
+      demonstrated states apart, but only the history positions CART chose
+      (the k × |actions| history columns are positional, and letting the
+      minimiser pick among them overfits the demonstrated episode lengths).  For the parallel shape each
+      class's OFF-set also holds the covers chosen before it, so that no
+      two conditions overlap anywhere.
+    """
+    rules, options, sink = result.rules, result.options, result.sink
+    assert rules is not None and result.demos is not None
+    result.variables = rules.predicates
+    if options.minimizer == "none":
+        for index in range(len(rules.classes)):
+            result.dnfs[index] = rules.class_cubes(index)
+        return
+    seen: dict[int, set[str]] = {i: set() for i in range(len(rules.classes))}
+    if result.unseen_dont_care:
+        assert result.space is not None
+        world = {
+            cart.Predicate(i)
+            for i, c in enumerate(result.space.columns)
+            if not c.numeric and c.history is None
+        }
+        result.variables = tuple(
+            sorted({*rules.predicates, *world}, key=lambda p: (p.column, p.limit or 0.0))
+        )
+        index_of = {c: i for i, c in enumerate(rules.classes)}
+        for row, label in zip(result.x, result.classifier.predict(result.x), strict=True):
+            cube = "".join("1" if p.holds(row) else "0" for p in result.variables)
+            seen[index_of[str(label)]].add(cube)
+    position = {p: i for i, p in enumerate(result.variables)}
+    where = [position[p] for p in rules.predicates]
+
+    def lift(cube: str) -> str:
+        chars = ["-"] * len(result.variables)
+        for i, c in zip(where, cube, strict=True):
+            chars[i] = c
+        return "".join(chars)
+
+    n = len(result.variables)
+    chosen: list[str] = []
+    for index in order:
+        label = rules.classes[index]
+        if result.unseen_dont_care:
+            off = sorted(c for j, cubes in seen.items() if j != index for c in cubes)
+            if options.shape == "parallel":
+                # the covers chosen so far may reach into this class's leaves: start from its states
+                on = sorted(seen[index])
+                off.extend(chosen)
+            else:
+                on = [lift(cube) for cube in rules.class_cubes(index)]
+        else:
+            on = rules.class_cubes(index)
+            off = [cube for cube, c in rules.leaves if c != index]
+        if not on:
+            result.dnfs[index] = []
+            continue
+        try:
+            cover = minimize(on, n, options.minimizer, off=off, time_limit=options.time_limit)
+        except MinimizationTimeout as exc:
+            result.gave_up.append(label)
+            sink.add(
+                W_MINIMIZER_GAVE_UP,
+                f"exact minimisation of the condition of `{label}` gave up: {exc.reason}",
+                ir.Origin(result.demos.path),
+                hint="use `--minimizer espresso`, or raise `--time-limit`",
+            )
+            cover = minimize(on, n, "espresso", off=off)
+        result.dnfs[index] = cover
+        chosen.extend(cover)
+
+
+def _header(result: LearnResult) -> str:
+    demos, rules, opts = result.demos, result.rules, result.options
+    assert demos is not None and rules is not None
+    n_world = sum(1 for c in (result.space.columns if result.space else ()) if c.history is None)
+    lines = [
+        "# Learned from demonstrations by `skillc learn` (BT-Espresso): edit it like any skill.",
+        f"# data: {Path(demos.path).name}: {len(demos.episodes)} episode(s), {len(demos.steps)} steps, "
+        f"{n_world} world features, history {opts.history}",
+        f"# decision tree: {len(rules.leaves)} leaves, depth {rules.depth()}; "
+        f"minimiser {opts.minimizer}; shape {opts.shape}; seed {opts.seed}",
+    ]
+    if result.unseen_dont_care:
+        lines.append(
+            "# conditions agree with the decision tree on every demonstrated state; "
+            "states never shown were don't-cares"
+        )
+    if DONE in rules.classes:
+        lines.append(
+            f"# an episode: skillc run THIS_FILE --main {opts.name}_episode --world W"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def _report_conflicts(x: Any, labels: list[str], steps: list[Any], demos: Demonstrations, sink: DiagnosticSink) -> None:
+    seen: dict[bytes, tuple[str, int]] = {}
+    conflicts: list[tuple[int, int, str, str]] = []
+    for row, label, step in zip(x, labels, steps, strict=True):
+        key = row.tobytes()
+        prev = seen.get(key)
+        if prev is None:
+            seen[key] = (label, step.line)
+        elif prev[0] != label:
+            conflicts.append((step.line, prev[1], label, prev[0]))
+    if conflicts:
+        line, other, a, b = conflicts[0]
+        sink.add(
+            W_DEMO_CONFLICT,
+            f"{len(conflicts)} step(s) repeat a demonstrated state with another action; e.g. "
+            f"line {line} does `{a}` where line {other} did `{b}`; the tree follows the majority",
+            ir.Origin(demos.path, line, 1, line, 2, kind="demo"),
+            hint="more history (`--history K`) or more features may tell these states apart",
+        )
+
+
+def count_nodes(xml: str, tree_id: str) -> int:
+    """The number of nodes in ``<BehaviorTree ID=tree_id>`` (the tree itself not counted)."""
+    from lxml import etree
+
+    root = etree.fromstring(xml.encode("utf-8"))
+    for tree in root.iter("BehaviorTree"):
+        if tree.get("ID") == tree_id:
+            return sum(1 for _ in tree.iter()) - 1
+    raise KeyError(tree_id)

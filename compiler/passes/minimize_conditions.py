@@ -1,0 +1,312 @@
+"""Pass ``minimize_conditions`` (-O2): two-level logic minimisation with Espresso.
+
+Each condition expression — after ``check``, ``if``, ``while``, ``until``,
+``requires`` and ``skip when`` — is a Boolean function of its atoms, the
+condition-leaf calls (equal when they call the same leaf with the same bound
+arguments, whatever the spelling: ``at(des)`` and ``at(target=des)``).  The
+pass maps the atoms to pyeda variables, minimises the function and its
+complement with Espresso (BT-Espresso's step "boolean rules → logic
+minimisation"), factors the covers, and keeps the smallest of
+
+* the sum of products (``a and b or c``), factored (``a and (b or c)``),
+* the product of sums from the complement's cover, factored,
+* ``not`` of the complement's sum of products,
+
+when it has fewer nodes than the input.  Every rewrite is checked equivalent
+with pyeda (``Expression.equivalent``, a SAT check) and dropped if it is not.
+Runs of adjacent ``check`` statements in a sequence (``and``) or a fallback
+(``or``) are minimised together.
+
+**Assumption**: a condition leaf is a pure read of the world within one
+root tick — ticking it has no effect and, ticked twice in a tick, it gives
+the same answer.  BehaviorTree.CPP ticks a condition's Sequence/Fallback
+left to right with short-circuit, so the rewrite may tick fewer leaves, or
+others first; only the result of the condition is preserved.
+
+**Budgets** (STYLE habit 11): over :data:`ATOM_BUDGET` distinct atoms, or
+when either normal form may exceed :data:`DNF_BUDGET` terms, the condition
+is kept and a note is logged.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections import Counter
+from collections.abc import Hashable, Sequence
+from typing import Any
+
+from .. import ir
+from ..backends.btcpp_xml import bind_arguments
+from ..typecheck import Scope
+from .rewrite import (
+    Context,
+    body_context,
+    cond_size,
+    log,
+    map_definitions,
+    same_body,
+    scope_of,
+    with_bodies,
+    with_cond,
+    with_skill_body,
+)
+
+ATOM_BUDGET = 16
+"""Most distinct atoms a condition may have to be minimised."""
+DNF_BUDGET = 256
+"""Most terms (estimated) of a normal form that the pass computes."""
+
+_VAR = "_skillc_atom"
+
+Literal = tuple[int, bool]
+"""(atom index, positive?)."""
+Term = frozenset[Literal]
+
+
+def minimize_conditions(program: ir.Program) -> ir.Program:
+    """Minimise every condition expression of the program (when it gets smaller)."""
+    try:
+        import pyeda.inter  # noqa: F401  (loaded here: `skillc` starts without it)
+    except ImportError:
+        log.info("minimize_conditions: skipped, pyeda is not installed")
+        return program
+    return map_definitions(program, _Minimizer(scope_of(program)).definition)
+
+
+class _Minimizer:
+    def __init__(self, scope: Scope) -> None:
+        self.scope = scope
+        self.memo: dict[ir.Cond, ir.Cond] = {}
+
+    # ---- definitions and statements
+    def definition(self, defn: ir.Primitive | ir.Skill) -> ir.Primitive | ir.Skill:
+        if isinstance(defn, ir.Skill):
+            return with_skill_body(defn, self.body(defn.body, Context.SEQUENCE),
+                                   "minimize_conditions")
+        requires = self.cond(defn.requires) if defn.requires is not None else None
+        skip = self.cond(defn.skip_when) if defn.skip_when is not None else None
+        if requires is defn.requires and skip is defn.skip_when:
+            return defn
+        return dataclasses.replace(defn, requires=requires, skip_when=skip)
+
+    def body(self, body: ir.Body, context: Context) -> ir.Body:
+        stmts = [self.stmt(s) for s in body]
+        if context in (Context.SEQUENCE, Context.REACTIVE):
+            stmts = self.merge_checks(stmts, ir.And)
+        elif context in (Context.FALLBACK, Context.REACTIVE_FALLBACK):
+            stmts = self.merge_checks(stmts, ir.Or)
+        return same_body(body, stmts)
+
+    def stmt(self, stmt: ir.Stmt) -> ir.Stmt:
+        bodies = ir.body_of(stmt)
+        if bodies:
+            context = body_context(stmt)
+            stmt = with_bodies(stmt, tuple(self.body(b, context) for b in bodies))
+        if isinstance(stmt, ir.Check | ir.If | ir.While | ir.Until):
+            stmt = with_cond(stmt, self.cond(stmt.cond))
+        return stmt
+
+    def merge_checks(self, stmts: list[ir.Stmt], connective: type[ir.And | ir.Or]) -> list[ir.Stmt]:
+        """Minimise each run of adjacent checks as one conjunction (disjunction)."""
+        if sum(isinstance(s, ir.Check) for s in stmts) < 2:
+            return stmts
+        out: list[ir.Stmt] = []
+        i = 0
+        while i < len(stmts):
+            j = i
+            while j < len(stmts) and isinstance(stmts[j], ir.Check):
+                j += 1
+            if j - i < 2:
+                out.append(stmts[i])
+                i += 1
+                continue
+            run = stmts[i:j]
+            conds = [s.cond for s in run if isinstance(s, ir.Check)]
+            parts = [op for c in conds for op in _operands(c, connective)]
+            merged = self.cond(connective(tuple(parts)))
+            new_parts = _operands(merged, connective)
+            if sum(map(cond_size, new_parts)) < sum(map(cond_size, parts)):
+                out.extend(ir.Check(p, origin=run[0].origin) for p in new_parts)
+            else:
+                out.extend(run)
+            i = j
+        return out
+
+    # ---- conditions
+    def cond(self, cond: ir.Cond) -> ir.Cond:
+        """The smallest equivalent condition found (``cond`` itself when none is smaller)."""
+        if isinstance(cond, ir.Call | ir.Const) or (
+            isinstance(cond, ir.Not) and isinstance(cond.operand, ir.Call)
+        ):
+            return cond
+        known = self.memo.get(cond)
+        if known is None:
+            known = self._minimize(cond)
+            self.memo[cond] = known
+        return cond if known == cond else known
+
+    def _minimize(self, cond: ir.Cond) -> ir.Cond:
+        atoms: list[ir.Call] = []
+        index: dict[Hashable, int] = {}
+        for call in ir.calls_in_cond(cond):
+            key = self.atom_key(call)
+            if key not in index:
+                index[key] = len(atoms)
+                atoms.append(call)
+        if len(atoms) > ATOM_BUDGET:
+            log.info("minimize_conditions: kept a condition with %d atoms (budget %d)",
+                     len(atoms), ATOM_BUDGET)
+            return cond
+        positive, negative = _terms(cond, True), _terms(cond, False)
+        if min(positive, negative) > DNF_BUDGET:
+            log.info("minimize_conditions: kept a condition whose normal forms have more than "
+                     "%d terms", DNF_BUDGET)
+            return cond
+        from pyeda.inter import Not, exprvar
+
+        variables = [exprvar(_VAR, i) for i in range(len(atoms))]
+        function = self.to_pyeda(cond, index, variables)
+        candidates: list[ir.Cond] = []
+        if positive <= DNF_BUDGET:
+            cover = _cover(function)
+            if isinstance(cover, bool):
+                candidates.append(ir.Const(cover))
+            else:
+                candidates.append(_factor(cover, atoms, ir.And, ir.Or))
+        if negative <= DNF_BUDGET:
+            cover = _cover(Not(function))
+            if isinstance(cover, bool):
+                candidates.append(ir.Const(not cover))
+            else:
+                clauses = [frozenset((v, not p) for v, p in term) for term in cover]
+                candidates.append(_factor(clauses, atoms, ir.Or, ir.And))
+                candidates.append(ir.Not(_factor(cover, atoms, ir.And, ir.Or)))
+        best = min(candidates, key=cond_size)
+        if cond_size(best) >= cond_size(cond):
+            return cond
+        if not self.to_pyeda(best, index, variables).equivalent(function):
+            log.info("minimize_conditions: the minimised condition was not equivalent; kept it")
+            return cond
+        return best
+
+    def atom_key(self, call: ir.Call) -> Hashable:
+        """Atoms are equal when they call the same leaf with the same bound arguments."""
+        callee = self.scope.callee(call.name)
+        if callee is None:
+            return ("?", call)
+        return (callee.name, tuple(bind_arguments(call, callee.params)))
+
+    def to_pyeda(self, cond: ir.Cond, index: dict[Hashable, int], variables: list[Any]) -> Any:
+        """The condition as a pyeda expression over ``variables``."""
+        from pyeda.inter import And, Not, Or, expr
+
+        if isinstance(cond, ir.Call):
+            return variables[index[self.atom_key(cond)]]
+        if isinstance(cond, ir.Const):
+            return expr(1 if cond.value else 0)
+        if isinstance(cond, ir.Not):
+            return Not(self.to_pyeda(cond.operand, index, variables))
+        parts = [self.to_pyeda(op, index, variables) for op in cond.operands]
+        return And(*parts) if isinstance(cond, ir.And) else Or(*parts)
+
+
+def _operands(cond: ir.Cond, connective: type[ir.And | ir.Or]) -> list[ir.Cond]:
+    return list(cond.operands) if isinstance(cond, connective) else [cond]
+
+
+def _terms(cond: ir.Cond, positive: bool) -> int:
+    """An upper bound on the terms of the sum of products of ``cond`` (or of ``not cond``)."""
+    if isinstance(cond, ir.Not):
+        return _terms(cond.operand, not positive)
+    if isinstance(cond, ir.And | ir.Or):
+        counts = [_terms(op, positive) for op in cond.operands]
+        if isinstance(cond, ir.And) == positive:  # a conjunction: terms multiply
+            product = 1
+            for n in counts:
+                product = min(product * n, DNF_BUDGET + 1)
+            return product
+        return min(sum(counts), DNF_BUDGET + 1)
+    return 1
+
+
+def _cover(function: Any) -> list[Term] | bool:
+    """Espresso's minimal cover of a function (True/False for a constant)."""
+    from pyeda.boolalg.expr import AndOp, OrOp
+    from pyeda.inter import espresso_exprs
+
+    dnf = function.to_dnf()
+    if dnf.is_one():
+        return True
+    if dnf.is_zero():
+        return False
+    (minimal,) = espresso_exprs(dnf)
+    if minimal.is_one():  # a tautology that the normal form did not reveal
+        return True
+    if minimal.is_zero():
+        return False
+    terms = minimal.xs if isinstance(minimal, OrOp) else (minimal,)
+    cover: list[Term] = []
+    for term in terms:
+        literals = term.xs if isinstance(term, AndOp) else (term,)
+        cover.append(frozenset(_literal(lit) for lit in literals))
+    return sorted(cover, key=_term_order)
+
+
+def _literal(lit: Any) -> Literal:
+    from pyeda.boolalg.expr import Complement, Variable
+
+    if isinstance(lit, Variable):
+        return (lit.indices[0], True)
+    if isinstance(lit, Complement):
+        return ((~lit).indices[0], False)
+    raise TypeError(f"not a literal: {lit}")
+
+
+def _lit_order(lit: Literal) -> tuple[int, bool]:
+    return (lit[0], not lit[1])
+
+
+def _term_order(term: Term) -> list[tuple[int, bool]]:
+    return sorted(_lit_order(lit) for lit in term)
+
+
+def _join(kind: type[ir.And | ir.Or], parts: Sequence[ir.Cond]) -> ir.Cond:
+    flat: list[ir.Cond] = []
+    for part in parts:
+        flat.extend(part.operands if isinstance(part, kind) else (part,))
+    return flat[0] if len(flat) == 1 else kind(tuple(flat))
+
+
+def _factor(
+    terms: list[Term],
+    atoms: list[ir.Call],
+    inner: type[ir.And | ir.Or],
+    outer: type[ir.And | ir.Or],
+) -> ir.Cond:
+    """``outer`` of ``inner``-terms, with the literal shared by most terms factored out, greedily.
+
+    ``a∧b ∨ a∧c`` → ``a ∧ (b ∨ c)``, and dually for a product of sums.
+    """
+    def literal(lit: Literal) -> ir.Cond:
+        return atoms[lit[0]] if lit[1] else ir.Not(atoms[lit[0]])
+
+    if any(not t for t in terms):  # an empty term is the identity of `inner`
+        return ir.Const(inner is ir.And)
+    if len(terms) == 1:
+        return _join(inner, [literal(lit) for lit in sorted(terms[0], key=_lit_order)])
+    counts = Counter(lit for t in terms for lit in t)
+    best = min(counts, key=lambda lit: (-counts[lit], _lit_order(lit)))
+    if counts[best] < 2:
+        return _join(outer, [_factor([t], atoms, inner, outer)
+                             for t in sorted(terms, key=_term_order)])
+    shared = [t - {best} for t in terms if best in t]
+    others = [t for t in terms if best not in t]
+    rest = _factor(shared, atoms, inner, outer)
+    if isinstance(rest, ir.Const):
+        # `best ∧ (… ∨ true)` is `best`; dually `best ∨ (… ∧ false)`
+        factored = literal(best)
+    else:
+        factored = _join(inner, [literal(best), rest])
+    if not others:
+        return factored
+    return _join(outer, [factored, _factor(others, atoms, inner, outer)])

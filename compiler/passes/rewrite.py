@@ -1,0 +1,525 @@
+"""Helpers the passes share: identity-preserving rebuilding, contexts, sizes, summaries.
+
+Every pass is a pure function ``Program -> Program`` that returns the *same
+object* when it changes nothing, so the pass manager detects the fixpoint
+by identity.  The helpers here keep that promise: they rebuild a node only
+when one of its children is a new object.
+
+The semantic facts the passes rely on (all from BehaviorTree.CPP 4.10, as
+``shared/BTCPP_V4.md`` §5 and ``docs/runtime.md`` describe it, and under the
+assumptions listed in ``docs/optimiser.md``):
+
+* a body of several statements runs as a ``Sequence``; so do the bodies of
+  decorators, of ``if``/``while`` branches and of ``until``;
+* condition leaves are evaluated on every tick, return SUCCESS or FAILURE
+  only, and read the world without changing it within one root tick;
+* actions return SUCCESS, FAILURE or RUNNING (never SKIPPED);
+* every control and decorator our back end emits resets its children when
+  it completes, so no action is ever ticked with a stale status.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from enum import Enum
+
+from .. import ir
+from ..diagnostics import DiagnosticSink
+from ..typecheck import Scope, build_scope
+
+log = logging.getLogger("skillc.compiler.passes")
+"""Notes of the passes (budgets exceeded, rewrites refused) go to this logger."""
+
+# --------------------------------------------------------------------------- program level
+
+
+def scope_of(program: ir.Program) -> Scope:
+    """The scope of a checked program (declarations are known to be valid)."""
+    return build_scope(program, DiagnosticSink())
+
+
+def root_tasks(program: ir.Program) -> list[str]:
+    """The tasks the root module defines, in order."""
+    return [
+        d.name for d in program.root_module.decls if isinstance(d, ir.Skill) and d.is_task
+    ]
+
+
+def entry_points(program: ir.Program, keep: Iterable[str] = ()) -> set[str] | None:
+    """The definitions a program runs from: the root module's tasks plus ``keep``.
+
+    None for a library (a root module without a task): every definition of a
+    library may be called from outside, so passes that remove or rename
+    definitions leave a library alone.
+    """
+    tasks = root_tasks(program)
+    if not tasks:
+        return None
+    return {*tasks, *keep}
+
+
+def emitted_definitions(program: ir.Program, scope: Scope) -> set[str]:
+    """Names of the definitions the back end writes: those the root module reaches."""
+    roots = [d.name for d in program.root_module.decls if isinstance(d, ir.Primitive | ir.Skill)]
+    return reachable(roots, scope)
+
+
+def reachable(roots: Iterable[str], scope: Scope) -> set[str]:
+    """Definitions reachable from ``roots`` through calls (aliases followed)."""
+    seen: set[str] = set()
+    stack = [scope.resolve_alias(r) for r in roots]
+    while stack:
+        name = stack.pop()
+        if name in seen or name not in scope.definitions:
+            continue
+        seen.add(name)
+        for call in ir.calls_of(scope.definitions[name]):
+            target = scope.resolve_alias(call.name)
+            if target in scope.definitions and target not in seen:
+                stack.append(target)
+    return seen
+
+
+def map_definitions(
+    program: ir.Program, fn: Callable[[ir.Primitive | ir.Skill], ir.Primitive | ir.Skill]
+) -> ir.Program:
+    """Apply ``fn`` to every primitive and skill; the same program when nothing changed."""
+    modules = []
+    changed = False
+    for module in program.modules:
+        decls = []
+        module_changed = False
+        for decl in module.decls:
+            new = fn(decl) if isinstance(decl, ir.Primitive | ir.Skill) else decl
+            module_changed |= new is not decl
+            decls.append(new)
+        if module_changed:
+            changed = True
+            modules.append(dataclasses.replace(module, decls=tuple(decls)))
+        else:
+            modules.append(module)
+    if not changed:
+        return program
+    return dataclasses.replace(program, modules=tuple(modules))
+
+
+def replace_module_decls(
+    program: ir.Program, fn: Callable[[ir.Module], tuple[ir.Decl, ...]]
+) -> ir.Program:
+    """Give every module the declarations ``fn`` returns (kept when equal by identity)."""
+    modules = []
+    changed = False
+    for module in program.modules:
+        decls = fn(module)
+        if len(decls) == len(module.decls) and all(
+            a is b for a, b in zip(decls, module.decls, strict=True)
+        ):
+            modules.append(module)
+        else:
+            changed = True
+            modules.append(dataclasses.replace(module, decls=decls))
+    if not changed:
+        return program
+    return dataclasses.replace(program, modules=tuple(modules))
+
+
+# --------------------------------------------------------------------------- statements
+
+
+class Context(Enum):
+    """How a statement list runs, which decides what may be rewritten inside it."""
+
+    SEQUENCE = "Sequence"
+    """A plain body, ``sequence { … }``, decorator and branch bodies."""
+    MEMORY = "SequenceWithMemory"
+    REACTIVE = "ReactiveSequence"
+    FALLBACK = "Fallback"
+    REACTIVE_FALLBACK = "ReactiveFallback"
+    PARALLEL = "Parallel"
+
+
+SEQUENCE_LIKE = (Context.SEQUENCE, Context.REACTIVE, Context.MEMORY)
+"""Contexts that stop at the first failure."""
+FALLBACK_LIKE = (Context.FALLBACK, Context.REACTIVE_FALLBACK)
+"""Contexts that stop at the first success."""
+
+_CONTEXT_OF: dict[type, Context] = {
+    ir.Sequence: Context.SEQUENCE,
+    ir.MemorySequence: Context.MEMORY,
+    ir.ReactiveSequence: Context.REACTIVE,
+    ir.Fallback: Context.FALLBACK,
+    ir.ReactiveFallback: Context.REACTIVE_FALLBACK,
+    ir.Parallel: Context.PARALLEL,
+}
+
+
+def body_context(stmt: ir.Stmt) -> Context:
+    """The context of the statement lists directly inside ``stmt``."""
+    return _CONTEXT_OF.get(type(stmt), Context.SEQUENCE)
+
+
+def with_bodies(stmt: ir.Stmt, bodies: tuple[ir.Body, ...]) -> ir.Stmt:
+    """``stmt`` with new inner statement lists (in :func:`ir.body_of` order)."""
+    old = ir.body_of(stmt)
+    if len(old) == len(bodies) and all(a is b for a, b in zip(old, bodies, strict=True)):
+        return stmt
+    if isinstance(stmt, ir.BLOCK_STATEMENTS):
+        return dataclasses.replace(stmt, body=bodies[0])
+    if isinstance(stmt, ir.If):
+        return dataclasses.replace(
+            stmt, then=bodies[0], orelse=bodies[1] if len(bodies) > 1 else None
+        )
+    if isinstance(stmt, ir.While):
+        return dataclasses.replace(
+            stmt, body=bodies[0], orelse=bodies[1] if len(bodies) > 1 else None
+        )
+    if isinstance(stmt, ir.Until):
+        return dataclasses.replace(stmt, body=bodies[0])
+    raise TypeError(f"{type(stmt).__name__} has no statement lists")
+
+
+def with_cond(stmt: ir.Stmt, cond: ir.Cond) -> ir.Stmt:
+    """``stmt`` (a check, if, while or until) with a new condition."""
+    if isinstance(stmt, ir.Check | ir.If | ir.While | ir.Until):
+        return stmt if stmt.cond is cond else dataclasses.replace(stmt, cond=cond)
+    raise TypeError(f"{type(stmt).__name__} has no condition")
+
+
+def as_stmt(body: ir.Body) -> ir.Stmt:
+    """One statement that runs like ``body``: itself when alone, else a ``sequence``."""
+    return body[0] if len(body) == 1 else ir.Sequence(body)
+
+
+def same_body(a: ir.Body, b: Iterable[ir.Stmt]) -> ir.Body:
+    """``a`` when ``b`` holds the very same statements, else ``b`` as a tuple."""
+    items = tuple(b)
+    if len(items) == len(a) and all(x is y for x, y in zip(a, items, strict=True)):
+        return a
+    return items
+
+
+def map_cond_operands(cond: ir.And | ir.Or, fn: Callable[[ir.Cond], ir.Cond]) -> ir.Cond:
+    """``cond`` with ``fn`` applied to each operand (the same node when none changed)."""
+    operands = tuple(fn(op) for op in cond.operands)
+    if all(a is b for a, b in zip(operands, cond.operands, strict=True)):
+        return cond
+    return dataclasses.replace(cond, operands=operands)
+
+
+# --------------------------------------------------------------------------- sizes
+
+
+def cond_size(cond: ir.Cond) -> int:
+    """XML nodes a condition lowers to."""
+    if isinstance(cond, ir.Not):
+        return 1 + cond_size(cond.operand)
+    if isinstance(cond, ir.And | ir.Or):
+        return 1 + sum(cond_size(op) for op in cond.operands)
+    return 1
+
+
+def body_size(body: ir.Body, child: Callable[[ir.Stmt], int] | None = None) -> int:
+    """XML nodes a statement list lowers to (a Sequence when it has several)."""
+    inner = sum(map(child or stmt_size, body))
+    return inner + (1 if len(body) != 1 else 0)
+
+
+def stmt_size(stmt: ir.Stmt, child: Callable[[ir.Stmt], int] | None = None) -> int:
+    """XML nodes a statement lowers to (``backends/btcpp_xml.py``'s shapes).
+
+    ``child`` gives the size of an inner statement (default: this function), so
+    a caller can memoise sizes bottom-up.
+    """
+    size_of = child or stmt_size
+    if isinstance(stmt, ir.Check):
+        return cond_size(stmt.cond)
+    if isinstance(stmt, ir.Until):
+        return 3 + 2 * cond_size(stmt.cond) + sum(map(size_of, stmt.body))
+    if isinstance(stmt, ir.If | ir.While):
+        return 1 + cond_size(stmt.cond) + sum(body_size(b, size_of) for b in ir.body_of(stmt))
+    if isinstance(stmt, ir.Sequence | ir.MemorySequence | ir.Fallback | ir.ReactiveSequence
+                  | ir.ReactiveFallback | ir.Parallel):
+        return 1 + sum(map(size_of, stmt.body))
+    if isinstance(stmt, ir.BLOCK_STATEMENTS):
+        return 1 + body_size(ir.body_of(stmt)[0], size_of)
+    return 1
+
+
+def definition_size(defn: ir.Primitive | ir.Skill) -> int:
+    """XML nodes of a definition's ``<BehaviorTree>`` (the tree element itself excluded)."""
+    if isinstance(defn, ir.Skill):
+        return body_size(defn.body)
+    size = 1 if defn.do is not None else 0
+    if defn.skip_when is not None:
+        size += 1 + cond_size(defn.skip_when)
+    if defn.requires is not None:
+        size += 1 + cond_size(defn.requires)
+    return size
+
+
+# --------------------------------------------------------------------------- equality
+
+
+def literal_types(node: object) -> tuple[str, ...]:
+    """The Python types of every literal value inside an IR node (or tuple), in order.
+
+    IR equality compares literal values with Python's ``==``, so ``Literal(2)``,
+    ``Literal(2.0)`` and ``Literal(True)`` are equal; in the XML they are the
+    different texts ``2``, ``2.0`` and ``true`` (a ``<SubTree>`` port stores ``2``
+    as an int, which a ``double`` port refuses).  Passes that reuse one of two
+    equal subtrees for the other compare these types too.
+    """
+    out: list[str] = []
+    stack: list[object] = [node]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, tuple):
+            stack.extend(reversed(item))
+        elif isinstance(item, ir.Literal):
+            out.append(type(item.value).__name__)
+        elif dataclasses.is_dataclass(item) and not isinstance(item, type | ir.Origin):
+            stack.extend(reversed([getattr(item, f.name) for f in dataclasses.fields(item)
+                                   if f.compare]))
+    return tuple(out)
+
+
+def same_tree(a: object, b: object) -> bool:
+    """Structural equality that also tells ``2`` from ``2.0`` and ``true`` from ``1``."""
+    return a == b and literal_types(a) == literal_types(b)
+
+
+# --------------------------------------------------------------------------- names
+
+
+def names_in_cond(cond: ir.Cond) -> list[str]:
+    """Bare names passed as arguments inside a condition, left to right."""
+    return [a.value.id for c in ir.calls_in_cond(cond) for a in c.args
+            if isinstance(a.value, ir.Name)]
+
+
+def names_in_stmt(stmt: ir.Stmt) -> list[str]:
+    """Bare names a statement uses as values (arguments, ``set`` values), in order."""
+    out: list[str] = []
+    for s in ir.walk_body((stmt,)):
+        if isinstance(s, ir.Call):
+            out.extend(a.value.id for a in s.args if isinstance(a.value, ir.Name))
+        elif isinstance(s, ir.Set) and isinstance(s.value, ir.Name):
+            out.append(s.value.id)
+        for cond in ir.conditions_of(s):
+            out.extend(names_in_cond(cond))
+    return out
+
+
+def set_keys(body: ir.Body) -> set[str]:
+    """Keys a body writes with ``set`` (they are local blackboard entries)."""
+    return {s.key for s in ir.walk_body(body) if isinstance(s, ir.Set)}
+
+
+def with_skill_body(skill: ir.Skill, body: ir.Body, pass_name: str) -> ir.Skill:
+    """``skill`` with a rewritten body, unless the rewrite would change what a name means.
+
+    A name is a blackboard reference (``{t}``) only while some ``set t = …``
+    in the skill makes ``t`` local; removing the last such statement (say as
+    dead code) would turn later uses into the literal text ``t``.  Such a
+    rewrite is refused with a logged note and the skill is kept.
+    """
+    if body is skill.body:
+        return skill
+    lost = set_keys(skill.body) - set_keys(body) - {p.name for p in skill.params}
+    if lost:
+        used = {n for s in body for n in names_in_stmt(s)}
+        if lost & used:
+            log.info("%s: kept `%s`: the rewrite removes every `set` of %s",
+                     pass_name, skill.name, ", ".join(sorted(lost & used)))
+            return skill
+    return dataclasses.replace(skill, body=body)
+
+
+# --------------------------------------------------------------------------- summaries
+
+
+@dataclass(frozen=True, slots=True)
+class Summary:
+    """What a statement can do, over-approximated.
+
+    ``succeeds``/``fails``: it may complete with SUCCESS/FAILURE; ``instant``:
+    it always completes in the tick it starts (never RUNNING); ``pure``: it
+    ticks no action leaf and writes no blackboard entry.
+    """
+
+    succeeds: bool
+    fails: bool
+    instant: bool
+    pure: bool
+
+    @property
+    def noop_success(self) -> bool:
+        """Always SUCCESS at once, doing nothing: removable from a sequence."""
+        return self.succeeds and not self.fails and self.instant and self.pure
+
+    @property
+    def noop_failure(self) -> bool:
+        """Always FAILURE at once, doing nothing: removable from a fallback."""
+        return self.fails and not self.succeeds and self.instant and self.pure
+
+
+SUCCEEDS = Summary(True, False, True, True)
+FAILS = Summary(False, True, True, True)
+TESTS = Summary(True, True, True, True)
+ACTS = Summary(True, True, False, False)
+
+
+def cond_summary(cond: ir.Cond) -> Summary:
+    """A condition as a statement: constants are exact, anything else may go either way."""
+    if isinstance(cond, ir.Const):
+        return SUCCEEDS if cond.value else FAILS
+    return TESTS
+
+
+def _sequence(items: list[Summary]) -> tuple[bool, bool]:
+    fails = False
+    for item in items:
+        if item.fails:
+            fails = True
+            break
+        if not item.succeeds:
+            break
+    return all(i.succeeds for i in items), fails
+
+
+def _fallback(items: list[Summary]) -> tuple[bool, bool]:
+    succeeds = False
+    for item in items:
+        if item.succeeds:
+            succeeds = True
+            break
+        if not item.fails:
+            break
+    return succeeds, all(i.fails for i in items)
+
+
+class Analysis:
+    """Summaries of statements and of the definitions they call (memoised by name)."""
+
+    def __init__(self, scope: Scope) -> None:
+        self.scope = scope
+        self._definitions: dict[str, Summary] = {}
+
+    def call(self, call: ir.Call) -> Summary:
+        """A call: a condition tests, an action acts, a definition does what its body does."""
+        callee = self.scope.callee(call.name)
+        if isinstance(callee, ir.LeafDecl):
+            return TESTS if callee.kind == "condition" else ACTS
+        if callee is None:
+            return ACTS
+        known = self._definitions.get(callee.name)
+        if known is None:
+            self._definitions[callee.name] = ACTS  # recursion is rejected by the checker
+            known = self.definition(callee)
+            self._definitions[callee.name] = known
+        return known
+
+    def definition(self, defn: ir.Primitive | ir.Skill) -> Summary:
+        """A primitive's Sequence[requires, Fallback[skip when, do]], or a skill's body."""
+        if isinstance(defn, ir.Skill):
+            return self.body(defn.body, Context.SEQUENCE)
+        items: list[Summary] = []
+        action = self.call(defn.do) if defn.do is not None else SUCCEEDS
+        if defn.skip_when is not None:
+            action = self._combine(Context.FALLBACK, [cond_summary(defn.skip_when), action])
+        if defn.requires is not None:
+            items.append(cond_summary(defn.requires))
+        items.append(action)
+        return self._combine(Context.SEQUENCE, items)
+
+    def body(self, body: ir.Body, context: Context) -> Summary:
+        """A statement list run in ``context``."""
+        return self._combine(context, [self.stmt(s) for s in body])
+
+    def _combine(self, context: Context, items: list[Summary]) -> Summary:
+        if not items:
+            return SUCCEEDS
+        if len(items) == 1:
+            return items[0]
+        instant = all(i.instant for i in items)
+        pure = all(i.pure for i in items)
+        if context in FALLBACK_LIKE:
+            succeeds, fails = _fallback(items)
+        elif context is Context.PARALLEL:
+            succeeds, fails = any(i.succeeds for i in items), any(i.fails for i in items)
+        else:
+            succeeds, fails = _sequence(items)
+            if context is Context.MEMORY:
+                instant = False  # it yields RUNNING after each child that succeeded
+        return Summary(succeeds, fails, instant, pure)
+
+    def stmt(self, stmt: ir.Stmt) -> Summary:
+        """What one statement can do."""
+        if isinstance(stmt, ir.Call):
+            return self.call(stmt)
+        if isinstance(stmt, ir.Check):
+            return cond_summary(stmt.cond)
+        if isinstance(stmt, ir.Succeed):
+            return SUCCEEDS
+        if isinstance(stmt, ir.Fail):
+            return FAILS
+        if isinstance(stmt, ir.Set):
+            return Summary(True, True, True, False)
+        if isinstance(stmt, ir.If | ir.While):
+            return self._branching(stmt)
+        if isinstance(stmt, ir.Until):
+            inner = self.body(stmt.body, Context.SEQUENCE)
+            if isinstance(stmt.cond, ir.Const):
+                if stmt.cond.value:
+                    return SUCCEEDS
+                return Summary(False, stmt.max is not None, False, inner.pure)
+            return Summary(True, stmt.max is not None, False, inner.pure)
+        inner = self.body(ir.body_of(stmt)[0], body_context(stmt))
+        if isinstance(stmt, ir.Sequence | ir.MemorySequence | ir.Fallback | ir.ReactiveSequence
+                      | ir.ReactiveFallback | ir.Parallel):
+            return inner
+        return self._decorated(stmt, inner)
+
+    def _branching(self, stmt: ir.If | ir.While) -> Summary:
+        branches = [self.body(b, Context.SEQUENCE) for b in ir.body_of(stmt)]
+        cond = stmt.cond
+        if isinstance(cond, ir.Const):
+            if cond.value:
+                return branches[0]
+            return branches[1] if len(branches) > 1 else FAILS
+        if len(branches) == 1:
+            branches.append(FAILS)
+        return Summary(
+            any(b.succeeds for b in branches),
+            any(b.fails for b in branches),
+            all(b.instant for b in branches),
+            all(b.pure for b in branches),
+        )
+
+    @staticmethod
+    def _decorated(stmt: ir.Stmt, inner: Summary) -> Summary:
+        s, f, instant, pure = inner.succeeds, inner.fails, inner.instant, inner.pure
+        if isinstance(stmt, ir.Invert):
+            return Summary(f, s, instant, pure)
+        if isinstance(stmt, ir.ForceSuccess):
+            return Summary(s or f, False, instant, pure)
+        if isinstance(stmt, ir.ForceFailure):
+            return Summary(False, s or f, instant, pure)
+        if isinstance(stmt, ir.KeepRunning):
+            return Summary(False, f, False, pure)
+        if isinstance(stmt, ir.Timeout):
+            return Summary(s, f or not instant, instant, pure)
+        if isinstance(stmt, ir.Retry):
+            if stmt.attempts == 1 or not f:
+                return inner
+            return Summary(s, stmt.attempts != -1, False, pure)
+        if isinstance(stmt, ir.Repeat):
+            if stmt.cycles == 0:
+                return SUCCEEDS
+            if stmt.cycles == 1 or not s:
+                return inner
+            return Summary(s and stmt.cycles != -1, f, False, pure)
+        raise TypeError(f"no summary for {type(stmt).__name__}")

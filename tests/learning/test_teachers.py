@@ -1,0 +1,136 @@
+"""Recording (scripted, interactive, MetaWorld policies) and running learned skills in the worlds."""
+
+from __future__ import annotations
+
+import io
+import json
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from skillc.compiler.cli import cli
+from skillc.runtime.teachers import record
+from skillc.runtime.teachers.history import HistoryWorld, with_history
+from skillc.runtime.worlds import make_world
+from skillc.runtime.worlds.base import LeafSpec, Status
+
+from .conftest import DEMOS
+
+
+# --------------------------------------------------------------------------- history (no simulator)
+
+
+def _leaf(world: HistoryWorld, leaf: str, ports: tuple[str, ...]) -> object:
+    return world.make_leaf(LeafSpec(leaf, "Action", dict.fromkeys(ports, "std::string"), leaf))
+
+
+def test_history_notes_show_from_the_next_tick() -> None:
+    inner = make_world("scripted", leaves={"x": "Action"})
+    world = HistoryWorld(inner)
+    note = _leaf(world, "note_action", ("action",))
+    last = _leaf(world, "last_action_is", ("k", "action"))
+    assert note.on_start({"action": "A"}) is Status.SUCCESS  # type: ignore[attr-defined]
+    assert last.on_start({"k": 1, "action": "A"}) is Status.FAILURE  # type: ignore[attr-defined]
+    world.advance()
+    assert last.on_start({"k": 1, "action": "A"}) is Status.SUCCESS  # type: ignore[attr-defined]
+    note.on_start({"action": "B"})  # type: ignore[attr-defined]
+    world.advance()
+    assert last.on_start({"k": 2, "action": "A"}) is Status.SUCCESS  # type: ignore[attr-defined]
+    assert last.on_start({"k": 1, "action": "B"}) is Status.SUCCESS  # type: ignore[attr-defined]
+    assert last.on_start({"k": 3, "action": "A"}) is Status.FAILURE  # type: ignore[attr-defined]
+    assert world.history == ["A", "B"]
+    assert "x" in world.leaf_ids() and "note_action" in world.leaf_ids()
+
+
+def test_with_history_wraps_only_when_needed() -> None:
+    inner = make_world("scripted", leaves={"x": "Action"})
+    assert with_history(inner, {"x": "Action"}) is inner
+    assert isinstance(with_history(inner, {"note_action": "Action"}), HistoryWorld)
+
+
+# --------------------------------------------------------------------------- simulation
+
+pytest.importorskip("mujoco")
+sim = pytest.mark.sim
+
+
+@sim
+@pytest.mark.parametrize(("teacher", "goal", "options"), [
+    ("front_camera", "front_camera", {}),
+    ("ffc", "ffc", {}),
+    ("sim_card", "sim_card", {}),
+    ("flip", "sim_card", {"sim_card_face_down": None}),
+])
+def test_scripted_teacher_learn_and_replay(tmp_path: Path, teacher: str, goal: str, options: dict[str, object]) -> None:
+    """Record 6 episodes, learn, and replay on 3 unseen seeds (examples/demos uses 10 and 10)."""
+    summary = record("assembly", teacher, episodes=6, seed=100, options={})  # flip: slips at 101, 103
+    assert len(summary.records) == 6 and not summary.dropped
+    path = tmp_path / f"{teacher}.jsonl"
+    with path.open("w") as out:
+        from skillc.runtime.teachers.recorder import write_lines
+
+        write_lines(summary.records, out)
+    learned = tmp_path / f"{teacher}.skill"
+    result = CliRunner().invoke(cli, ["learn", str(path), "--verify", "-o", str(learned)])
+    assert result.exit_code == 0, result.output
+    flags = [f"--option=sim_card_face_down={'none'}"] if options else []
+    replay = CliRunner().invoke(
+        cli, ["demo", "eval", str(learned), "--world", "assembly", "--goal", goal, "--seeds", "0,6,9", *flags]
+    )
+    assert replay.exit_code == 0, replay.output
+    assert "success: 3/3" in replay.output
+
+
+@sim
+def test_flip_demonstrations_contain_the_recovery() -> None:
+    lines = [json.loads(x) for x in (DEMOS / "flip.jsonl").read_text().splitlines()]
+    flips = [x for x in lines if x["action"] == "Flip(sim_card)"]
+    assert any(x["result"] == "FAILURE" for x in flips), "a slip and a second flip"
+    assert any(not x["state"]["face_up(sim_card)"] for x in lines if x["step"] == 0)
+    text = (DEMOS / "flip_learned.skill").read_text()
+    assert 'not face_up(sim_card) and last_action_is(1, "Flip(sim_card)")' in text
+
+
+@sim
+def test_interactive_teacher_reads_a_script(tmp_path: Path) -> None:
+    # menu: 4 MoveTo(front_camera), 10 OpenPump(), 11 ClosePump(); a typed call; `d` ends the
+    # episode, `q` stops before the second one
+    script = "?\n4\n99\n10\nMoveTo(camera_slot)\nbogus\n11\nd\nq\n"
+    shown = io.StringIO()
+    summary = record("assembly", "interactive", episodes=3, seed=5, goal="front_camera",
+                     stdin=io.StringIO(script), stdout=shown)
+    assert summary.quit and len(summary.records) == 1
+    actions = [line["action"] for line in summary.records[0].lines]
+    assert actions == ["MoveTo(front_camera)", "OpenPump()", "MoveTo(camera_slot)", "ClosePump()", None]
+    assert summary.records[0].goal is True
+    text = shown.getvalue()
+    assert "4. MoveTo(front_camera)" in text and "no primitive 99" in text and "`bogus`?" in text
+    assert "last:  MoveTo(front_camera) -> SUCCESS" in text
+
+
+@sim
+def test_record_command_writes_jsonl(tmp_path: Path) -> None:
+    out = tmp_path / "d.jsonl"
+    result = CliRunner().invoke(cli, ["demo", "record", "--world", "assembly", "--teacher", "front_camera",
+                                      "--episodes", "2", "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    lines = [json.loads(x) for x in out.read_text().splitlines()]
+    assert len(lines) == 10 and lines[-1]["action"] is None and lines[0]["library"] == "assembly"
+    bad = CliRunner().invoke(cli, ["demo", "record", "--world", "assembly", "--teacher", "nobody", "-o", str(out)])
+    assert bad.exit_code == 1 and "available: front_camera" in bad.output
+
+
+@sim
+@pytest.mark.parametrize("task", ["drawer-open", "button-press"])
+def test_metaworld_policy_demonstrations(tmp_path: Path, task: str) -> None:
+    pytest.importorskip("metaworld")
+    summary = record(f"metaworld:{task}", "policy", episodes=2, seed=300)
+    assert len(summary.records) == 2
+    lines = summary.records[0].lines
+    assert lines[-1]["action"] is None and lines[-1]["state"]["solved()"]
+    assert len(lines) >= 3
+    example = DEMOS / f"{task.replace('-', '_')}_learned.skill"
+    replay = CliRunner().invoke(cli, ["demo", "eval", str(example), "--world", f"metaworld:{task}",
+                                      "--goal", task, "--seeds", "3"])
+    assert replay.exit_code == 0, replay.output
