@@ -53,7 +53,7 @@ class FakeParser:
         if m:
             return FakeParse(t, "instruction", {"skill": m.group(0)})
         m = re.match(
-            r"^(move|go|push)\s+(?:the (.+?) )?(" + "|".join(DIRECTIONS) + r")$", body, re.I
+            r"^(move|go|push|turn)\s+(?:the (.+?) )?(" + "|".join(DIRECTIONS) + r")$", body, re.I
         )
         if m:
             slots = {"skill": m.group(1), "direction": m.group(3)}

@@ -140,3 +140,17 @@ def test_synonym_example_dialogues(make_session: SessionFactory, tmp_path: Path)
         assert session.last_task is not None and session.last_task.success
         counts[name] = per_task
     assert counts == {"synonyms_on": [5, 6, 8], "synonyms_off": [5, 7, 10]}
+
+
+def test_a_call_that_does_not_check_is_not_understood(
+    make_session: SessionFactory, tmp_path: Path
+) -> None:
+    """A hand-edited library: `turn(side: Side)` cannot take the direction `left`."""
+    (tmp_path / "library.skill").write_text(
+        'import "assembly"\n\nenum Side { inner, outer }\n\n'
+        "skill turn(side: Side) {\n    OpenPump()\n}\n"
+    )
+    session = make_session(directory=tmp_path)
+    turn = session.handle("turn left")
+    assert turn.replies[0].startswith("Sorry, I don't understand. (")
+    assert not turn.runs and session.last_task is None

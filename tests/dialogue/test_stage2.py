@@ -211,3 +211,9 @@ def test_resolve_maps_words_to_world_symbols() -> None:
         resolve_instruction(
             FakeParse("x", "instruction", {"skill": "go", "destination": "banana"}), ENGLISH
         )
+
+
+def test_binding_checks_types_by_name_too() -> None:
+    """`object` is an Object parameter: a location in the object slot does not fit."""
+    d = _decide("transfer the platform to the phone", _library_with_transfer())
+    assert d.act is Act.UNK and "object, destination" in (d.note or "")

@@ -108,13 +108,14 @@ class Executor:
             )
         return self._world
 
-    def run(self, library: SkillLibrary, call: ir.Call) -> StepResult:
-        """Compile ``call`` with the library and run it in the world."""
+    def run(self, library: SkillLibrary, call: ir.Call, xml: str | None = None) -> StepResult:
+        """Compile ``call`` with the library (unless ``xml`` is given) and run it in the world."""
         from skillc.runtime import build_tree, parse_string, run
 
         from ...backends.skill_source import format_call
 
-        xml = library.step_xml(call)
+        if xml is None:
+            xml = library.step_xml(call)
         world = self.world(library)
         doc = parse_string(xml, source=f"<step {format_call(call)}>")
         tree = build_tree(doc, world, main=STEP_TASK)

@@ -136,9 +136,15 @@ class TeachingSession:
             self._save()
         turn.replies.append(decision.reply)
         call = ir.Call(decision.call.name, decision.call.args, origin=origin)
+        try:
+            xml = self.library.step_xml(call)
+        except LibraryError as exc:  # e.g. an argument of the wrong type for a hand-written skill
+            first = str(exc).strip().splitlines()[0] if str(exc).strip() else "it does not check"
+            turn.replies[-1] = f"{self.lang.replies.unknown} ({first})"
+            return
         top_level = self.generation.depth == 0
         self.generation.add_call(call)
-        result = self.executor.run(self.library, call)
+        result = self.executor.run(self.library, call, xml)
         turn.runs.append(result)
         symbols = call_symbols(call, self.library.scope)
         self.generation.record(result.ok, symbols)

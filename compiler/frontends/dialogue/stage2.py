@@ -284,7 +284,8 @@ def bind(
     out: list[ir.Arg] = []
     keyword = False
     for param in defn.params:
-        slot = param.name if param.name in unused else _slot_for(param, unused, symbol_kind)
+        by_name = param.name in unused and _fits(param, unused[param.name], symbol_kind)
+        slot = param.name if by_name else _slot_for(param, unused, symbol_kind)
         if slot is None:
             if param.default is None:
                 return None
@@ -311,14 +312,21 @@ def _slot_for(
     else:  # an enum: the direction slot
         order = ("direction",)
     for slot in order:
-        if slot not in unused:
-            continue
-        if kind == "Object" and symbol_kind.get(unused[slot]) != "object":
-            continue
-        if kind in ("Object", "Location") and unused[slot] not in symbol_kind:
-            continue
-        return slot
+        if slot in unused and _fits(param, unused[slot], symbol_kind):
+            return slot
     return None
+
+
+def _fits(param: ir.Param, value: str, symbol_kind: Mapping[str, str]) -> bool:
+    """Whether a slot value (a world symbol or a direction) can be this parameter's argument."""
+    kind = param.type.name
+    if kind == "Object":
+        return symbol_kind.get(value) == "object"
+    if kind == "Location":
+        return value in symbol_kind
+    if kind in ("Bool", "Int", "Float", "String"):
+        return False
+    return value not in symbol_kind  # an enum member (the type checker has the last word)
 
 
 # --------------------------------------------------------------------------- stage II
