@@ -11,8 +11,9 @@ Three tables:
    testing three features).  For each minimiser (espresso, exact, none): the
    time to learn (CART fit + rules + minimisation + IR + `.skill` text +
    compiling that text to XML), the decision tree's leaves and the learned
-   task's node count (fallback shape).  ``exact`` runs with ``--time-limit``
-   seconds per action and reports when it gives up.
+   task's node count (fallback shape, ``--dont-care none``: all three
+   minimisers get the same function, the decision tree's).  ``exact`` runs
+   with ``--time-limit`` seconds per action and reports when it gives up.
 3. the flip task (``examples/demos/flip.jsonl``): nodes per minimiser and
    shape, and the time of ``skillc learn`` end to end in-process.
 
@@ -86,7 +87,10 @@ def synthetic(n_features: int, n_steps: int, seed: int = 0) -> Demonstrations:
 
 def run_once(demos: Demonstrations, minimizer: str, time_limit: float, shape: str = "fallback") -> dict[str, float | int | str]:
     t0 = time.perf_counter()
-    result = learn(demos, LearnOptions(minimizer=minimizer, shape=shape, history=0, time_limit=time_limit))
+    options = LearnOptions(
+        minimizer=minimizer, shape=shape, history=0, time_limit=time_limit, dont_care="none"
+    )
+    result = learn(demos, options)
     assert result.source is not None and result.rules is not None
     compiled = compile_text(result.source, main="learned", shown="<bench>")
     assert compiled.ok and compiled.xml is not None, compiled.render()
@@ -131,7 +135,7 @@ def warm_up() -> float:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--quick", action="store_true", help="smaller sweeps")
-    parser.add_argument("--time-limit", type=float, default=10.0, help="exact minimiser, seconds per action")
+    parser.add_argument("--time-limit", type=float, default=5.0, help="exact minimiser, seconds per action")
     parser.add_argument("--repeat", type=int, default=3, help="runs per cell (median reported)")
     args = parser.parse_args(argv)
     print(f"one-time imports and parser warm-up: {warm_up():.2f} s")

@@ -544,8 +544,8 @@ class _Reader:
         actions: dict[str, ir.Call] = {}
         steps: list[Step] = []
         numeric = {}
-        for step, calls, action_call in rows:
-            for key, call in calls.items():
+        for step, calls, _action in rows:
+            for key in calls:
                 numeric[key] = not isinstance(step.state[key], bool)
         for step, calls, action_call in rows:
             state: dict[str, Value] = {}
@@ -594,10 +594,10 @@ class _Reader:
                 is_condition = isinstance(callee, ir.LeafDecl) and callee.kind == "condition"
                 for use in uses:
                     if (use.role == "condition") != is_condition:
-                        kind = "a condition" if is_condition else "an action"
+                        what = "a condition" if is_condition else "an action"
                         self.sink.add(
                             E_DEMO_DECLARATION,
-                            f"`{name}` is {kind} of the library, so it cannot be "
+                            f"`{name}` is {what} of the library, so it cannot be "
                             + ("a state feature" if use.role == "condition" else "an action"),
                             use.origin,
                         )

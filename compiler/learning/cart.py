@@ -157,4 +157,4 @@ def predict_with_rules(rules: Rules, row: Any) -> str:
     node = rules.tree
     while len(node) == 3:
         node = node[1] if rules.predicates[node[0]].holds(row) else node[2]
-    return rules.classes[node[0]]
+    return str(rules.classes[node[0]])

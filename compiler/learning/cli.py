@@ -284,7 +284,9 @@ def check_command(demos: Path, imports: tuple[str, ...], as_json: bool) -> None:
     for step in data.steps:
         if step.action is not None:
             counts[step.action] = counts.get(step.action, 0) + 1
-    summary = {
+    booleans = sum(1 for f in data.features.values() if not f.numeric)
+    numbers = len(data.features) - booleans
+    summary: dict[str, Any] = {
         "episodes": len(data.episodes),
         "steps": len(data.steps),
         "final_states": sum(1 for s in data.steps if s.action is None),
@@ -299,8 +301,7 @@ def check_command(demos: Path, imports: tuple[str, ...], as_json: bool) -> None:
         return
     click.echo(
         f"{demos}: {summary['episodes']} episode(s), {summary['steps']} steps "
-        f"({summary['final_states']} final), {summary['features']['boolean']} boolean and "
-        f"{summary['features']['numeric']} numeric feature(s)"
+        f"({summary['final_states']} final), {booleans} boolean and {numbers} numeric feature(s)"
     )
     for action, n in counts.items():
         click.echo(f"  {n:>5}  {action}")

@@ -14,7 +14,10 @@ character per variable — ``'1'`` (the variable is true), ``'0'`` (false) or
 Methods:
 
 * ``espresso`` — UC Berkeley's heuristic minimiser (pyeda's C port): near
-  minimal, fast on hundreds of variables.  The default.
+  minimal, fast on hundreds of variables.  The default.  (pyeda's port can
+  return one of two covers depending on state left by its previous call;
+  :func:`minimize` runs it twice and keeps the smaller, so the result is
+  deterministic.)
 * ``exact`` — Quine–McCluskey: all prime implicants from the minterms, then a
   minimum cover (fewest cubes, then fewest literals) by branch and bound.
   Exponential; it gives up with :class:`MinimizationTimeout` when it runs
@@ -167,8 +170,15 @@ def _espresso(on: list[Cube], n_vars: int, off: list[Cube] | None, dc: list[Cube
     else:
         cover.extend((pc(c), (2,)) for c in sorted(dc))
         intype = esp.FTYPE | esp.DTYPE if dc else esp.FTYPE
-    result = esp.espresso(n_vars, 1, cover, intype=intype)
-    return sorted("".join(_PC_BACK[v] for v in inputs) for inputs, _ in result)
+    # pyeda 0.29's Espresso reads memory it has not initialised (its set families are
+    # recycled between calls), so some inputs give one of two covers, alternately, call after
+    # call.  Running it twice and keeping the smaller cover (ties by text) gives the same answer
+    # whatever ran before: the learned files stay byte-identical.
+    results = []
+    for _ in range(2):
+        found = esp.espresso(n_vars, 1, cover, intype=intype)
+        results.append(sorted("".join(_PC_BACK[v] for v in inputs) for inputs, _ in found))
+    return min(results, key=lambda r: (len(r), literal_count(r), r))
 
 
 # --------------------------------------------------------------------------- Quine–McCluskey

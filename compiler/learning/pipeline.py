@@ -21,19 +21,18 @@ from .build import SHAPES, Vocabulary, class_order, learned_module, policy_state
 from .features import DEFAULT_HISTORY, DONE, FeatureSpace, encode, feature_space
 from .minimize import DEFAULT_TIME_LIMIT, METHODS, MinimizationTimeout, minimize
 
-
 DONT_CARE: tuple[str, ...] = ("auto", "none", "unseen")
 """The don't-care modes of :class:`LearnOptions`."""
 
 EXACT_FEATURE_LIMIT = 16
 """Up to this many boolean features the learned tree equals the decision tree on every state."""
 
-UNSEEN_STATE_LIMIT = 1000
-"""``auto`` uses unseen states as don't-cares only up to this many distinct demonstrated states:
-the minimiser's OFF-set is then one minterm per demonstrated state, and Espresso computes the
-don't-care set as the complement of ON and OFF, which grows quickly with them.  (Teaching by
-demonstration gives a few dozen distinct states; large data sets are better served by the
-tree's own regions, which are few big cubes.)"""
+UNSEEN_STATE_LIMIT = 200
+"""``auto`` uses unseen states as don't-cares only up to this many distinct demonstrated states.
+The minimiser's ON- and OFF-sets are then one minterm per demonstrated state, and Espresso's
+time grows about quadratically with them (64 features: 100 states 0.2 s, 300 states 1.8 s,
+1,000 states 19 s).  Teaching by demonstration gives a few dozen distinct states; larger data
+sets are minimised on the decision tree's own regions, which are few big cubes."""
 
 
 @dataclass(frozen=True)
@@ -194,12 +193,9 @@ def _minimise(result: LearnResult, order: list[int]) -> None:
 
     * exact mode: ON = the class's leaves, OFF = every other leaf (so the
       condition equals the tree's on every state);
-    * unseen mode: ON = the class's leaves, OFF = the demonstrated states
-      the tree gives other classes, everything else don't-care (a leaf
-      holds no demonstrated state of another class, so the leaves are a
-      valid start, and far fewer cubes than the demonstrated states; for the
-      parallel shape, whose OFF-sets grow with the covers already chosen,
-      ON = the class's demonstrated states).  The
+    * unseen mode: ON = the demonstrated states the tree gives the class,
+      OFF = the demonstrated states it gives other classes (one minterm
+      each), everything else don't-care.  The
       variables are then the tree's predicates and every boolean world
       feature: a condition may test any world predicate that tells the
       demonstrated states apart, but only the history positions CART chose
@@ -230,27 +226,15 @@ def _minimise(result: LearnResult, order: list[int]) -> None:
         for row, label in zip(result.x, result.classifier.predict(result.x), strict=True):
             cube = "".join("1" if p.holds(row) else "0" for p in result.variables)
             seen[index_of[str(label)]].add(cube)
-    position = {p: i for i, p in enumerate(result.variables)}
-    where = [position[p] for p in rules.predicates]
-
-    def lift(cube: str) -> str:
-        chars = ["-"] * len(result.variables)
-        for i, c in zip(where, cube, strict=True):
-            chars[i] = c
-        return "".join(chars)
-
     n = len(result.variables)
     chosen: list[str] = []
     for index in order:
         label = rules.classes[index]
         if result.unseen_dont_care:
             off = sorted(c for j, cubes in seen.items() if j != index for c in cubes)
+            on = sorted(seen[index])
             if options.shape == "parallel":
-                # the covers chosen so far may reach into this class's leaves: start from its states
-                on = sorted(seen[index])
                 off.extend(chosen)
-            else:
-                on = [lift(cube) for cube in rules.class_cubes(index)]
         else:
             on = rules.class_cubes(index)
             off = [cube for cube, c in rules.leaves if c != index]
@@ -290,7 +274,7 @@ def _header(result: LearnResult) -> str:
         )
     if DONE in rules.classes:
         lines.append(
-            f"# an episode: skillc run THIS_FILE --main {opts.name}_episode --world W"
+            f"# whole episodes ({opts.name}_episode): skillc demo eval THIS_FILE --world W --goal G"
         )
     return "\n".join(lines) + "\n"
 

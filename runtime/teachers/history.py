@@ -133,7 +133,7 @@ def with_history(world: World, declared: Mapping[str, str] | None = None) -> Wor
     None wraps unconditionally.  A world that implements the leaves itself is
     returned as is.
     """
-    if HISTORY_LEAVES <= set(world.leaf_ids()):
+    if set(world.leaf_ids()) >= HISTORY_LEAVES:
         return world
     if declared is not None and not (HISTORY_LEAVES & set(declared)):
         return world

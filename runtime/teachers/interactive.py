@@ -8,7 +8,8 @@ primitives, numbered.  The person answers with
 * a call, e.g. ``MoveTo(sim_card)`` — run it (any call the library compiles);
 * ``d`` (done) — the task is complete: record the final state, next episode;
 * ``q`` (quit) — stop recording; the episode in progress is dropped;
-* ``?`` — show this help again.
+* ``m`` — show the menu again (it is shown at the start of every episode);
+* ``?`` — show this help.
 
 Input is read line by line from any text stream, so tests feed it a script.
 """
@@ -23,7 +24,7 @@ from .recorder import Quit
 
 HELP = (
     "answer with a number or a call to run it, `d` when the task is done, "
-    "`q` to stop recording, `?` for this help"
+    "`q` to stop recording, `m` for the menu, `?` for this help"
 )
 
 
@@ -50,7 +51,7 @@ class InteractiveTeacher:
         self.episode += 1
 
     def show(self, state: Mapping[str, bool], past: Sequence[tuple[str, Status]]) -> None:
-        """The state, the recent actions and the menu."""
+        """The state, the recent actions, and the menu at the start of an episode."""
         true = [k for k, v in state.items() if v]
         false = [k for k, v in state.items() if not v]
         self.say("state: " + (", ".join(true) if true else "(nothing holds)"))
@@ -58,6 +59,11 @@ class InteractiveTeacher:
         if past:
             recent = past[-self.history :]
             self.say("last:  " + ", ".join(f"{a} -> {s.value}" for a, s in recent))
+        else:
+            self.show_menu()
+
+    def show_menu(self) -> None:
+        """The numbered primitives, three to a line."""
         width = len(str(len(self.menu)))
         columns = 3
         for row in range(0, len(self.menu), columns):
@@ -80,6 +86,9 @@ class InteractiveTeacher:
                 continue
             if answer in ("?", "h", "help"):
                 self.say(HELP)
+                continue
+            if answer in ("m", "menu"):
+                self.show_menu()
                 continue
             if answer in ("q", "quit"):
                 raise Quit("quit")

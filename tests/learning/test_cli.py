@@ -6,7 +6,6 @@ import json
 from pathlib import Path
 
 from click.testing import CliRunner
-
 from skillc.compiler.cli import cli
 
 from .conftest import DEMOS, demo_text, write
@@ -116,3 +115,27 @@ def test_examples_are_up_to_date(tmp_path: Path) -> None:
         assert result.exit_code == 0, result.output
         assert "verify: ok" in result.output
         assert out.read_text() == learned.read_text(), f"{learned.name} is stale: re-run skillc learn"
+
+
+def test_every_example_line_matches_the_schema() -> None:
+    import jsonschema
+
+    schema = json.loads((DEMOS.parent.parent / "docs" / "demo.schema.json").read_text())
+    validator = jsonschema.Draft202012Validator(schema)
+    for demos in sorted(DEMOS.glob("*.jsonl")):
+        for line in demos.read_text().splitlines():
+            validator.validate(json.loads(line))
+    assert not validator.is_valid({"episode": 0, "state": {"x": True}, "action": "a()"})
+    assert not validator.is_valid({"episode": 0, "state": {}, "action": 3})
+
+
+def test_the_learn_command_imports_little() -> None:
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, skillc.compiler.learning.cli; "
+        "print(sorted(m for m in ('sklearn', 'skillc.runtime.teachers') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

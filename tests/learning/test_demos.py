@@ -8,7 +8,6 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
 from skillc.compiler import ir
 from skillc.compiler.backends.skill_source import format_call
 from skillc.compiler.diagnostics import DiagnosticSink

@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
 from skillc.compiler import ir
 from skillc.compiler.api import compile_text
 from skillc.compiler.backends.skill_source import format_call
@@ -212,3 +211,12 @@ def test_every_shape_on_the_flip_demonstrations(shape: str) -> None:
     report = verify(result, DEMOS)
     assert report.ok, report.mismatches
     assert "Flip(sim_card)" in (result.source or "")
+
+
+def test_same_input_same_output_whatever_ran_before() -> None:
+    """Espresso is run so that its answer does not depend on earlier calls in the process."""
+    text = random_demos(random.Random(7), 24, 5, 60, n_episodes=5)
+    first = learn_text(text, history=0, dont_care="none").source
+    for _ in range(3):
+        learn_text(random_demos(random.Random(8), 10, 3, 20), history=1)
+        assert learn_text(text, history=0, dont_care="none").source == first

@@ -7,7 +7,6 @@ import itertools
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
 from skillc.compiler.learning.minimize import (
     METHODS,
     MinimizationTimeout,

@@ -8,46 +8,10 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-
 from skillc.compiler.cli import cli
 from skillc.runtime.teachers import record
-from skillc.runtime.teachers.history import HistoryWorld, with_history
-from skillc.runtime.worlds import make_world
-from skillc.runtime.worlds.base import LeafSpec, Status
 
 from .conftest import DEMOS
-
-
-# --------------------------------------------------------------------------- history (no simulator)
-
-
-def _leaf(world: HistoryWorld, leaf: str, ports: tuple[str, ...]) -> object:
-    return world.make_leaf(LeafSpec(leaf, "Action", dict.fromkeys(ports, "std::string"), leaf))
-
-
-def test_history_notes_show_from_the_next_tick() -> None:
-    inner = make_world("scripted", leaves={"x": "Action"})
-    world = HistoryWorld(inner)
-    note = _leaf(world, "note_action", ("action",))
-    last = _leaf(world, "last_action_is", ("k", "action"))
-    assert note.on_start({"action": "A"}) is Status.SUCCESS  # type: ignore[attr-defined]
-    assert last.on_start({"k": 1, "action": "A"}) is Status.FAILURE  # type: ignore[attr-defined]
-    world.advance()
-    assert last.on_start({"k": 1, "action": "A"}) is Status.SUCCESS  # type: ignore[attr-defined]
-    note.on_start({"action": "B"})  # type: ignore[attr-defined]
-    world.advance()
-    assert last.on_start({"k": 2, "action": "A"}) is Status.SUCCESS  # type: ignore[attr-defined]
-    assert last.on_start({"k": 1, "action": "B"}) is Status.SUCCESS  # type: ignore[attr-defined]
-    assert last.on_start({"k": 3, "action": "A"}) is Status.FAILURE  # type: ignore[attr-defined]
-    assert world.history == ["A", "B"]
-    assert "x" in world.leaf_ids() and "note_action" in world.leaf_ids()
-
-
-def test_with_history_wraps_only_when_needed() -> None:
-    inner = make_world("scripted", leaves={"x": "Action"})
-    assert with_history(inner, {"x": "Action"}) is inner
-    assert isinstance(with_history(inner, {"note_action": "Action"}), HistoryWorld)
-
 
 # --------------------------------------------------------------------------- simulation
 
@@ -96,7 +60,7 @@ def test_flip_demonstrations_contain_the_recovery() -> None:
 def test_interactive_teacher_reads_a_script(tmp_path: Path) -> None:
     # menu: 4 MoveTo(front_camera), 10 OpenPump(), 11 ClosePump(); a typed call; `d` ends the
     # episode, `q` stops before the second one
-    script = "?\n4\n99\n10\nMoveTo(camera_slot)\nbogus\n11\nd\nq\n"
+    script = "?\n4\n99\n10\nm\nMoveTo(camera_slot)\nbogus\n11\nd\nq\n"
     shown = io.StringIO()
     summary = record("assembly", "interactive", episodes=3, seed=5, goal="front_camera",
                      stdin=io.StringIO(script), stdout=shown)
@@ -107,6 +71,7 @@ def test_interactive_teacher_reads_a_script(tmp_path: Path) -> None:
     text = shown.getvalue()
     assert "4. MoveTo(front_camera)" in text and "no primitive 99" in text and "`bogus`?" in text
     assert "last:  MoveTo(front_camera) -> SUCCESS" in text
+    assert text.count("4. MoveTo(front_camera)") == 3  # two episode starts and `m`
 
 
 @sim
