@@ -50,7 +50,7 @@ from ..diagnostics import (
     DiagnosticSink,
     suggest,
 )
-from ..typecheck import Scope
+from ..typecheck import RESERVED_PORTS, Scope
 
 Value = bool | int | float
 """A feature value: a boolean predicate, or a number."""
@@ -395,6 +395,8 @@ class _Reader:
         """(text, role) → the parsed call, or None when it was reported bad (once)."""
         self.canonical: dict[tuple[str, str], tuple[str, ir.Call] | None] = {}
         """(text, role) → (canonical text, canonical call)."""
+        self.inferred: set[str] = set()
+        """Names whose declarations were inferred (no library declares them)."""
 
     def origin(self, number: int, raw: str, needle: Any, extra: int = 0, width: int = 0) -> ir.Origin:
         col = _col(raw, needle) + extra
@@ -615,6 +617,7 @@ class _Reader:
             if inferred is None:
                 continue
             params[name] = inferred
+            self.inferred.add(name)
             kind: ir.LeafKind = "condition" if "condition" in roles else "action"
             leaves.append(
                 ir.LeafDecl(kind, name, inferred, origin=ir.Origin(self.shown, kind="demo"))
@@ -641,7 +644,7 @@ class _Reader:
             type_name = self.type_of(name, values, uses, symbols)
             if type_name is None:
                 return None
-            out.append(ir.Param(keyword or f"arg{position + 1}", ir.TypeRef(type_name)))
+            out.append(ir.Param(_param_name(keyword, position), ir.TypeRef(type_name)))
         return tuple(out)
 
     def type_of(
@@ -714,17 +717,20 @@ class _Reader:
         for arg in call.args:
             if arg.keyword is None:
                 continue
-            if arg.keyword not in names:
+            keyword = arg.keyword
+            if keyword not in names and call.name in self.inferred:
+                keyword = _param_name(keyword, 0)
+            if keyword not in names:
                 self.report(
                     call,
                     f"`{call.name}` has no parameter `{arg.keyword}`",
                     suggest(arg.keyword, names),
                 )
                 return None
-            if arg.keyword in bound:
+            if keyword in bound:
                 self.report(call, f"`{call.name}` gets `{arg.keyword}` twice")
                 return None
-            bound[arg.keyword] = arg.value
+            bound[keyword] = arg.value
         out_args: list[ir.Arg] = []
         for param in decl_params:
             value = bound.get(param.name)
@@ -779,6 +785,15 @@ class _Reader:
 
     def report(self, call: ir.Call, message: str, hint: str | None = None) -> None:
         self.sink.add(E_DEMO_DECLARATION, message, call.origin, hint)
+
+
+def _param_name(keyword: str | None, position: int) -> str:
+    """A parameter name for an inferred leaf: the keyword, unless BehaviorTree.CPP reserves it."""
+    if keyword is None:
+        return f"arg{position + 1}"
+    if keyword in RESERVED_PORTS or keyword.startswith("_"):
+        return f"{keyword.lstrip('_') or 'arg'}_value"
+    return keyword
 
 
 def _same(a: ir.Value, b: ir.Value) -> bool:

@@ -117,6 +117,14 @@ def test_unknown_calls_get_declarations() -> None:
     assert "open_door(left, 2.0)" in demos.actions
 
 
+def test_reserved_port_names_are_renamed() -> None:
+    demos, out = read([step(0, {"x()": True}, 'say(name="Ada", _id=3)'), step(0, {"x()": False}, None)])
+    assert out == ""
+    say = next(d for d in demos.declarations if getattr(d, "name", "") == "say")
+    assert [p.name for p in say.params] == ["name_value", "id_value"]  # type: ignore[union-attr]
+    assert list(demos.actions) == ['say("Ada", 3)']
+
+
 def test_names_of_the_library_keep_their_kind() -> None:
     demos, out = read([
         step(0, {"face_up(sim_card)": False, "dusty(platform)": True}, "wipe(platform)", library="assembly"),
