@@ -189,6 +189,22 @@ def call_graph(scope: Scope) -> nx.DiGraph:
     return graph
 
 
+def reachable(roots: Iterable[str], scope: Scope) -> set[str]:
+    """Definitions reachable from ``roots`` through calls (aliases followed)."""
+    seen: set[str] = set()
+    stack = [scope.resolve_alias(r) for r in roots]
+    while stack:
+        name = stack.pop()
+        if name in seen or name not in scope.definitions:
+            continue
+        seen.add(name)
+        for call in ir.calls_of(scope.definitions[name]):
+            target = scope.resolve_alias(call.name)
+            if target in scope.definitions and target not in seen:
+                stack.append(target)
+    return seen
+
+
 def check_recursion(scope: Scope, sink: DiagnosticSink) -> None:
     """Report every group of definitions that call each other in a cycle."""
     graph = nx.DiGraph()

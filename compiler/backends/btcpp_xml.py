@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from lxml import etree
 
 from .. import ir
-from ..typecheck import Scope
+from ..typecheck import Scope, reachable
 
 PORT_TYPES = {
     "Object": "std::string",
@@ -75,17 +75,7 @@ def literal_text(value: bool | int | float | str) -> str:
 def reachable_definitions(program: ir.Program, scope: Scope) -> list[ir.Primitive | ir.Skill]:
     """The root module's definitions and every definition they reach, in program order."""
     roots = [d.name for d in program.root_module.decls if isinstance(d, ir.Primitive | ir.Skill)]
-    seen: set[str] = set()
-    stack = list(reversed(roots))
-    while stack:
-        name = stack.pop()
-        if name in seen or name not in scope.definitions:
-            continue
-        seen.add(name)
-        for call in ir.calls_of(scope.definitions[name]):
-            target = scope.resolve_alias(call.name)
-            if target in scope.definitions and target not in seen:
-                stack.append(target)
+    seen = reachable(roots, scope)
     return [d for d in scope.definitions.values() if d.name in seen]
 
 

@@ -28,7 +28,7 @@ from enum import Enum
 
 from .. import ir
 from ..diagnostics import DiagnosticSink
-from ..typecheck import Scope, build_scope
+from ..typecheck import Scope, build_scope, reachable
 
 log = logging.getLogger("skillc.compiler.passes")
 """Notes of the passes (budgets exceeded, rewrites refused) go to this logger."""
@@ -43,9 +43,7 @@ def scope_of(program: ir.Program) -> Scope:
 
 def root_tasks(program: ir.Program) -> list[str]:
     """The tasks the root module defines, in order."""
-    return [
-        d.name for d in program.root_module.decls if isinstance(d, ir.Skill) and d.is_task
-    ]
+    return [d.name for d in program.root_module.decls if isinstance(d, ir.Skill) and d.is_task]
 
 
 def entry_points(program: ir.Program, keep: Iterable[str] = ()) -> set[str] | None:
@@ -65,22 +63,6 @@ def emitted_definitions(program: ir.Program, scope: Scope) -> set[str]:
     """Names of the definitions the back end writes: those the root module reaches."""
     roots = [d.name for d in program.root_module.decls if isinstance(d, ir.Primitive | ir.Skill)]
     return reachable(roots, scope)
-
-
-def reachable(roots: Iterable[str], scope: Scope) -> set[str]:
-    """Definitions reachable from ``roots`` through calls (aliases followed)."""
-    seen: set[str] = set()
-    stack = [scope.resolve_alias(r) for r in roots]
-    while stack:
-        name = stack.pop()
-        if name in seen or name not in scope.definitions:
-            continue
-        seen.add(name)
-        for call in ir.calls_of(scope.definitions[name]):
-            target = scope.resolve_alias(call.name)
-            if target in scope.definitions and target not in seen:
-                stack.append(target)
-    return seen
 
 
 def map_definitions(
@@ -240,8 +222,15 @@ def stmt_size(stmt: ir.Stmt, child: Callable[[ir.Stmt], int] | None = None) -> i
         return 3 + 2 * cond_size(stmt.cond) + sum(map(size_of, stmt.body))
     if isinstance(stmt, ir.If | ir.While):
         return 1 + cond_size(stmt.cond) + sum(body_size(b, size_of) for b in ir.body_of(stmt))
-    if isinstance(stmt, ir.Sequence | ir.MemorySequence | ir.Fallback | ir.ReactiveSequence
-                  | ir.ReactiveFallback | ir.Parallel):
+    if isinstance(
+        stmt,
+        ir.Sequence
+        | ir.MemorySequence
+        | ir.Fallback
+        | ir.ReactiveSequence
+        | ir.ReactiveFallback
+        | ir.Parallel,
+    ):
         return 1 + sum(map(size_of, stmt.body))
     if isinstance(stmt, ir.BLOCK_STATEMENTS):
         return 1 + body_size(ir.body_of(stmt)[0], size_of)
@@ -281,8 +270,9 @@ def literal_types(node: object) -> tuple[str, ...]:
         elif isinstance(item, ir.Literal):
             out.append(type(item.value).__name__)
         elif dataclasses.is_dataclass(item) and not isinstance(item, type | ir.Origin):
-            stack.extend(reversed([getattr(item, f.name) for f in dataclasses.fields(item)
-                                   if f.compare]))
+            stack.extend(
+                reversed([getattr(item, f.name) for f in dataclasses.fields(item) if f.compare])
+            )
     return tuple(out)
 
 
@@ -296,8 +286,9 @@ def same_tree(a: object, b: object) -> bool:
 
 def names_in_cond(cond: ir.Cond) -> list[str]:
     """Bare names passed as arguments inside a condition, left to right."""
-    return [a.value.id for c in ir.calls_in_cond(cond) for a in c.args
-            if isinstance(a.value, ir.Name)]
+    return [
+        a.value.id for c in ir.calls_in_cond(cond) for a in c.args if isinstance(a.value, ir.Name)
+    ]
 
 
 def names_in_stmt(stmt: ir.Stmt) -> list[str]:
@@ -332,8 +323,12 @@ def with_skill_body(skill: ir.Skill, body: ir.Body, pass_name: str) -> ir.Skill:
     if lost:
         used = {n for s in body for n in names_in_stmt(s)}
         if lost & used:
-            log.info("%s: kept `%s`: the rewrite removes every `set` of %s",
-                     pass_name, skill.name, ", ".join(sorted(lost & used)))
+            log.info(
+                "%s: kept `%s`: the rewrite removes every `set` of %s",
+                pass_name,
+                skill.name,
+                ", ".join(sorted(lost & used)),
+            )
             return skill
     return dataclasses.replace(skill, body=body)
 
@@ -478,8 +473,15 @@ class Analysis:
                 return Summary(False, stmt.max is not None, False, inner.pure)
             return Summary(True, stmt.max is not None, False, inner.pure)
         inner = self.body(ir.body_of(stmt)[0], body_context(stmt))
-        if isinstance(stmt, ir.Sequence | ir.MemorySequence | ir.Fallback | ir.ReactiveSequence
-                      | ir.ReactiveFallback | ir.Parallel):
+        if isinstance(
+            stmt,
+            ir.Sequence
+            | ir.MemorySequence
+            | ir.Fallback
+            | ir.ReactiveSequence
+            | ir.ReactiveFallback
+            | ir.Parallel,
+        ):
             return inner
         return self._decorated(stmt, inner)
 
