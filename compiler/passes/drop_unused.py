@@ -12,7 +12,8 @@ from __future__ import annotations
 from collections.abc import Iterable
 
 from .. import ir
-from .rewrite import entry_points, reachable, replace_module_decls, scope_of
+from ..typecheck import reachable
+from .rewrite import entry_points, replace_module_decls, scope_of
 
 
 def drop_unused(program: ir.Program, *, keep: Iterable[str] = ()) -> ir.Program:

@@ -41,7 +41,7 @@ from collections.abc import Callable, Hashable, Iterable
 from dataclasses import dataclass, field
 
 from .. import ir
-from ..typecheck import Scope
+from ..typecheck import Scope, reachable
 from .rewrite import (
     Context,
     body_context,
@@ -51,7 +51,6 @@ from .rewrite import (
     log,
     names_in_cond,
     names_in_stmt,
-    reachable,
     replace_module_decls,
     same_body,
     scope_of,
