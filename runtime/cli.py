@@ -21,6 +21,8 @@ from .executor import DEFAULT_MAX_TICKS, RunResult, run
 from .loader import Document, build_tree, parse_file, parse_string
 from .worlds import WORLDS, make_world
 from .worlds.base import GoalReport, World, WorldError
+from .worlds.history import with_history
+from .worlds.options import parse_options
 
 
 def _known_world(name: str) -> bool:
@@ -32,20 +34,45 @@ def _fail(message: str) -> NoReturn:
     raise SystemExit(1)
 
 
-def _load_document(file: Path, main: str | None) -> tuple[Document, str | None]:
+def _compile(file: Path, main: str | None, level: int) -> Document:
+    from skillc.compiler.api import compile_path  # lazy: the compiler is heavy
+
+    result = compile_path(file, main=main, level=level)
+    if not result.ok or result.xml is None:
+        click.echo(result.render(), err=True)
+        raise SystemExit(1)
+    return parse_string(result.xml, source=f"{file} (compiled)")
+
+
+def _load_document(
+    file: Path, main: str | None, level: int = 0, episodes: bool = True
+) -> tuple[Document, str | None]:
     """The document to run and the main tree to ask the loader for."""
     if not file.exists():
         _fail(f"{file}: error: no such file")
     if file.suffix == ".skill":
-        from skillc.compiler.api import compile_path  # lazy: the compiler is heavy
-
-        result = compile_path(file, main=main)
-        if not result.ok or result.xml is None:
-            click.echo(result.render(), err=True)
-            raise SystemExit(1)
-        doc = parse_string(result.xml, source=f"{file} (compiled)")
+        doc = _compile(file, main, 0)
+        episode = _episode_tree(doc, main) if episodes else None
+        if level:
+            # the optimiser drops definitions the main tree does not reach: keep the episode
+            optimised = _compile(file, episode or main, level)
+            if episode is not None:
+                optimised.main_tree_to_execute = doc.main_tree_to_execute
+            doc = optimised
         return doc, (main if main is not None and main in doc.trees else None)
+    if level:
+        raise click.UsageError("-O applies to .skill files; an .xml tree runs as it is")
     return parse_file(file), main
+
+
+def _episode_tree(doc: Document, main: str | None) -> str | None:
+    """``X_episode`` when no tree was asked for and the main tree X has one (a learned policy)."""
+    if main is not None:
+        return None
+    chosen = doc.main_tree_to_execute
+    if chosen is not None and f"{chosen}_episode" in doc.trees:
+        return f"{chosen}_episode"
+    return None
 
 
 def _write_trace(records: list[dict[str, Any]], out: IO[str]) -> None:
@@ -82,7 +109,13 @@ def _summary(result: RunResult, world: World, goals: list[GoalReport | str]) -> 
               show_default=True, help="stop (and fail) after this many ticks")
 @click.option("--goal", "goals", multiple=True, metavar="NAME",
               help="check this task's success after the run (repeatable)")
-@click.option("--main", "main_tree", metavar="TREE", help="the tree (or task) to execute")
+@click.option("--main", "main_tree", metavar="TREE",
+              help="the tree (or task) to execute (default: the file's main tree; for a learned "
+                   "policy X with an X_episode skill, the whole episode)")
+@click.option("--option", "world_options", multiple=True, metavar="KEY=VALUE",
+              help="a world option, e.g. sim_card_face_down=none (repeatable; see the world's docs)")
+@click.option("-O", "level", type=click.IntRange(0, 2), default=0, show_default=True,
+              metavar="LEVEL", help="optimise a .skill file before running it (as skillc compile -O)")
 @click.option("--live", type=click.IntRange(0, 65535), is_flag=False, flag_value=8765,
               default=None, metavar="[PORT]",
               help="serve the live view on http://127.0.0.1:PORT/ while it runs (default 8765; "
@@ -100,23 +133,47 @@ def run_command(
     max_ticks: int,
     goals: tuple[str, ...],
     main_tree: str | None,
+    world_options: tuple[str, ...] = (),
+    level: int = 0,
     live: int | None = None,
     speed: float | None = None,
     live_linger: float = 0.0,
 ) -> None:
-    """Run FILE (.xml, or .skill compiled on the fly) in a world."""
+    """Run FILE (.xml, or .skill compiled on the fly) in a world.
+
+    A policy learned by `skillc learn` runs as a whole episode (X_episode) by
+    default in a simulated world, which also implements its history leaves
+    note_action and last_action_is; in the scripted world its task runs: one
+    decision.
+    """
     if not _known_world(world_name):
         raise click.BadParameter(f"unknown world '{world_name}'; known worlds: "
                                  f"{', '.join(WORLDS)}", param_hint="'--world'")
     if outcomes is not None and world_name != "scripted":
         raise click.UsageError("--outcomes is only used by --world scripted")
     try:
-        doc, loader_main = _load_document(file, main_tree)
+        options = parse_options(world_options)
+    except ValueError as exc:
+        raise click.BadParameter(str(exc), param_hint="'--option'") from None
+    if "seed" in options or "outcomes" in options:
+        raise click.BadParameter("use --seed and --outcomes for those", param_hint="'--option'")
+    try:
+        # the scripted world scripts the history leaves like any other leaf, so a whole
+        # episode means nothing there: it runs the task, one decision of the policy
+        episodes = world_name != "scripted"
+        doc, loader_main = _load_document(file, main_tree, level, episodes)
     except LoadError as exc:
         _fail(exc.render())
+    episode = _episode_tree(doc, main_tree) if episodes else None
+    if episode is not None:
+        click.echo(f"note: running {episode}, the whole episode of the learned policy "
+                   f"{doc.main_tree_to_execute} (--main {doc.main_tree_to_execute} runs one decision)",
+                   err=True)
+        loader_main = episode
     try:
-        world = make_world(world_name, seed=seed, outcomes=outcomes,
-                           leaves=doc.declared_leaves())
+        declared = doc.declared_leaves()
+        world = with_history(make_world(world_name, seed=seed, outcomes=outcomes,
+                                        leaves=declared, **options), declared)
     except WorldError as exc:
         render = getattr(exc, "render", None)
         _fail(render() if callable(render) else f"{file}: error: {exc}")

@@ -66,3 +66,47 @@ def test_metaworld_example_succeeds_in_9_of_10_seeds(task: str) -> None:
         finally:
             world.close()
     assert sum(successes) >= 9, f"{task}: {sum(successes)}/10 ({successes})"
+
+
+DEMOS = ROOT / "examples" / "demos"
+LEARNED = [
+    ("sim_card_learned", "assembly", "sim_card", []),
+    ("flip_learned", "assembly", "sim_card", ["--option", "sim_card_face_down=true"]),
+    ("drawer_open_learned", "metaworld:drawer-open", "drawer-open", []),
+]
+
+
+@pytest.mark.parametrize(("learned", "world", "goal", "extra"), LEARNED, ids=[c[0] for c in LEARNED])
+@pytest.mark.parametrize("level", ["-O0", "-O2"])
+def test_skillc_run_runs_a_learned_policy_as_a_whole_episode(
+    learned: str, world: str, goal: str, extra: list[str], level: str
+) -> None:
+    if world.startswith("metaworld"):
+        pytest.importorskip("metaworld", reason="the sim extra (metaworld) is not installed")
+    if level == "-O2":
+        pytest.importorskip("pyeda", reason="-O2 needs pyeda")
+    args = ["run", str(DEMOS / f"{learned}.skill"), "--world", world, "--goal", goal,
+            "--seed", "6", level, *extra]
+    result = CliRunner().invoke(cli, args)
+    assert result.exit_code == 0, result.output
+    assert "note: running learned_episode" in result.stderr
+    assert f"goal {goal}: PASS" in result.stdout
+
+
+def test_skillc_run_main_runs_one_decision_of_a_learned_policy() -> None:
+    args = ["run", str(DEMOS / "sim_card_learned.skill"), "--world", "assembly",
+            "--goal", "sim_card", "--main", "learned"]
+    result = CliRunner().invoke(cli, args)
+    assert result.exit_code == 1  # one decision (MoveTo) is not the whole task
+    assert "result: SUCCESS" in result.stdout and "goal sim_card: FAIL" in result.stdout
+    assert "learned_episode" not in result.stderr
+
+
+def test_skillc_run_passes_world_options_and_rejects_unknown_ones() -> None:
+    flip = str(DEMOS / "flip_learned.skill")
+    unknown = CliRunner().invoke(cli, ["run", flip, "--world", "assembly", "--option", "colour=red"])
+    assert unknown.exit_code == 1
+    assert "unknown option(s) colour" in unknown.stderr and "Traceback" not in unknown.output
+    face_up = CliRunner().invoke(cli, ["run", str(ROOT / "examples/sim_card.skill"), "--world", "assembly",
+                                       "--goal", "sim_card", "--option", "sim_card_face_down=true"])
+    assert face_up.exit_code == 1  # the hand-written task does not flip the card

@@ -163,29 +163,13 @@ def demo_group() -> None:
 
 
 def _parse_options(pairs: tuple[str, ...]) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for pair in pairs:
-        key, sep, raw = pair.partition("=")
-        if not sep or not key:
-            raise click.BadParameter(f"`{pair}` is not KEY=VALUE", param_hint="'--option'")
-        out[key.strip()] = _value(raw.strip())
-    return out
+    from skillc.runtime.worlds.options import parse_options
 
-
-def _value(raw: str) -> Any:
-    lowered = raw.lower()
-    if lowered in ("none", "null"):
-        return None
-    if lowered in ("true", "false"):
-        return lowered == "true"
-    if "," in raw:
-        return [_value(part.strip()) for part in raw.split(",") if part.strip()]
-    for conv in (int, float):
-        try:
-            return conv(raw)
-        except ValueError:
-            pass
-    return raw
+    try:
+        options: dict[str, Any] = parse_options(pairs)
+    except ValueError as exc:
+        raise click.BadParameter(str(exc), param_hint="'--option'") from None
+    return options
 
 
 def _seeds(text: str) -> list[int]:

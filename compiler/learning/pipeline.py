@@ -274,7 +274,8 @@ def _header(result: LearnResult) -> str:
         )
     if DONE in rules.classes:
         lines.append(
-            f"# whole episodes ({opts.name}_episode): skillc demo eval THIS_FILE --world W --goal G"
+            f"# a whole episode ({opts.name}_episode): skillc run THIS_FILE --world W --goal G; "
+            "many seeds: skillc demo eval"
         )
     return "\n".join(lines) + "\n"
 

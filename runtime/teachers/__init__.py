@@ -4,7 +4,7 @@
 * :mod:`.assembly` — scripted teachers for the assembly cell (NL2BT tasks 1–3, the flip task);
 * :mod:`.metaworld` — MetaWorld's scripted policies, segmented into our primitives;
 * :mod:`.interactive` — the terminal teacher (a numbered menu of primitives);
-* :mod:`.history` — ``note_action`` / ``last_action_is`` for any world (:class:`HistoryWorld`);
+* :mod:`..worlds.history` — ``note_action`` / ``last_action_is`` for any world (:class:`HistoryWorld`);
 * :mod:`.evaluate` — run a learned skill for whole episodes over many seeds.
 
 :func:`record` is what ``skillc demo record`` calls.
@@ -16,7 +16,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import IO, Any
 
-from .history import HISTORY_LEAVES, HistoryWorld, with_history
+from ..worlds.history import HISTORY_LEAVES, HistoryWorld, with_history
 
 __all__ = [
     "HISTORY_LEAVES",

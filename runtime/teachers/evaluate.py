@@ -2,7 +2,7 @@
 
 ``skillc demo eval learned.skill --world assembly --goal sim_card --seeds 0-9``
 uses :func:`evaluate`: for each seed a fresh world, wrapped in
-:class:`~.history.HistoryWorld` when the file declares the history leaves,
+:class:`~skillc.runtime.worlds.history.HistoryWorld` when the file declares the history leaves,
 the tree ``main`` (default: ``NAME_episode`` when the file has one, else the
 file's task) ticked to completion, then the goal check.
 """
@@ -17,7 +17,7 @@ from typing import Any
 from ..executor import run
 from ..loader import Document, build_tree, parse_file, parse_string
 from ..worlds import make_world
-from .history import with_history
+from ..worlds.history import with_history
 
 
 @dataclass(frozen=True, slots=True)

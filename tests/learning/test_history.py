@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from skillc.runtime.teachers.history import HistoryWorld, with_history
+from skillc.runtime.worlds.history import HistoryWorld, with_history
 from skillc.runtime.worlds import make_world
 from skillc.runtime.worlds.base import LeafSpec, Status
 

@@ -128,6 +128,10 @@ def test_bad_outcomes_file(tree_file: Path, tmp_path: Path) -> None:
     ["--world", "scripted", "--max-ticks", "0"],
     ["--world", "assembly", "--outcomes", "x.txt"],
     ["--world", "scripted", "--seed", "abc"],
+    ["--world", "scripted", "--option", "no_equals_sign"],
+    ["--world", "scripted", "--option", "seed=3"],
+    ["--world", "scripted", "-O", "3"],
+    ["--world", "scripted", "-O2"],  # -O applies to .skill files, not to XML
 ])
 def test_usage_errors_exit_2(tree_file: Path, args: list[str]) -> None:
     result = invoke(tree_file, *args)
