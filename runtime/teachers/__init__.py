@@ -102,6 +102,7 @@ def record(
     meta: dict[str, Any] = {"library": library.name, "world": world_name, "teacher": teacher_name}
     summary = RecordSummary()
     teacher: Any = None
+    task: Any = None
     features = library.conditions()
     check = goal
     if teacher_name == "interactive":
@@ -113,10 +114,13 @@ def record(
 
         task = TASKS[teacher_name]
         teacher = PlanTeacher(task)
-        opts = {**task.options, **opts}
         check = goal or task.goal
     for i in range(episodes):
-        world = make(world_name, seed + i, opts)
+        episode_opts = opts
+        if task is not None:
+            per_episode = task.episode_options(i) if task.episode_options else {}
+            episode_opts = {**task.options, **per_episode, **opts}
+        world = make(world_name, seed + i, episode_opts)
         try:
             if teacher_name == "policy":
                 from ..worlds.metaworld import _task_key

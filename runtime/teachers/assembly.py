@@ -11,7 +11,7 @@ state, as a person demonstrating with the terminal teacher would:
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -45,13 +45,36 @@ def transfer(part: str, des: str) -> list[Item]:
 
 @dataclass(frozen=True)
 class Task:
-    """A scripted task: its plan, the world options it needs, and its goal check."""
+    """A scripted task: its plan, the world options it needs, and its goal check.
+
+    ``episode_options(i)`` gives the world options of the i-th episode of a
+    recording (over ``options``; the user's ``--option`` wins over both).
+    """
 
     name: str
     plan: tuple[Item, ...]
     goal: str
     options: Mapping[str, Any]
     description: str
+    episode_options: Callable[[int], Mapping[str, Any]] | None = None
+
+
+def flip_episode_options(i: int) -> dict[str, Any]:
+    """The flip teacher's episodes: both orientations, and the recovery shown twice.
+
+    A policy can only learn to flip again after a slip, and not to flip a card
+    that is already face up, if the demonstrations show it; with the card drawn
+    face down half the time and slips at 30 %, a short recording often shows
+    neither.  So episode 0 is face down with one slip, 1 face up, 2 face down
+    with two slips, 3 face up; later episodes draw both from the seed.
+    """
+    fixed: dict[int, dict[str, Any]] = {
+        0: {"sim_card_face_down": True, "flip_slips": 1},
+        1: {"sim_card_face_down": False},
+        2: {"sim_card_face_down": True, "flip_slips": 2},
+        3: {"sim_card_face_down": False},
+    }
+    return fixed.get(i, {"sim_card_face_down": None})
 
 
 TASKS: dict[str, Task] = {
@@ -88,6 +111,7 @@ TASKS: dict[str, Task] = {
         {"sim_card_face_down": None},
         "task 3 with a SIM card that may arrive face down: flip it on the platform "
         "(again after a slip) before inserting it",
+        flip_episode_options,
     ),
 }
 """The scripted assembly teachers, by name."""

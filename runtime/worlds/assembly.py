@@ -258,6 +258,8 @@ class AssemblyWorld:
       ``True`` face down; ``None`` drawn from the seed (50 %).
     * ``flip_failure_rate``: probability that one ``flip`` attempt slips
       (default 0.3, drawn from a seeded stream of its own).
+    * ``flip_slips``: the first N ``flip`` attempts slip for sure (default 0),
+      then the rate applies: a teacher uses it to demonstrate the recovery.
     * ``pump_ready``: ``False`` simulates a pump fault (``pump_ready`` fails).
     * ``missing``: names of parts absent from the cell (``exists`` fails).
     * ``record_path``: folder for PNG frames (needs an offscreen GL backend,
@@ -278,6 +280,7 @@ class AssemblyWorld:
         known = {
             "sim_card_face_down",
             "flip_failure_rate",
+            "flip_slips",
             "pump_ready",
             "missing",
             "record_path",
@@ -339,6 +342,7 @@ class AssemblyWorld:
         self._flip: _FlipJob | None = None
         self._flip_rng = np.random.default_rng([self.seed, 0xF11B])
         self._flip_failure_rate = float(options.get("flip_failure_rate", FLIP_FAILURE_RATE))
+        self._forced_slips = int(options.get("flip_slips", 0))
         self._ticks = 0
         self.events: list[tuple[float, str]] = []
         """(sim time, message) for notable events: grabs, releases, failures."""
@@ -802,6 +806,9 @@ class AssemblyWorld:
     def start_flip(self, name: str) -> _FlipJob:
         """Start the platform's flipper on a part (the cup must be clear)."""
         slip = bool(self._flip_rng.uniform() < self._flip_failure_rate)
+        if self._forced_slips > 0:
+            self._forced_slips -= 1
+            slip = True
         job = _FlipJob(self, name, slip)
         self._flip = job
         return job
