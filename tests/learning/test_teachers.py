@@ -19,6 +19,20 @@ pytest.importorskip("mujoco")
 sim = pytest.mark.sim
 
 
+def test_the_flip_teacher_shows_both_orientations_and_the_reflip() -> None:
+    from skillc.runtime.teachers.assembly import flip_episode_options
+
+    assert [flip_episode_options(i).get("sim_card_face_down") for i in range(5)] == [
+        True, False, True, False, None]
+    assert [flip_episode_options(i).get("flip_slips", 0) for i in range(5)] == [1, 0, 2, 0, 0]
+    lines = [json.loads(line) for line in (DEMOS / "flip.jsonl").read_text().splitlines()]
+    flips = {e: [(d["action"], d["result"]) for d in lines if d["episode"] == e and d["action"] == "Flip(sim_card)"]
+             for e in range(4)}
+    assert flips[1] == flips[3] == []
+    assert flips[0][0] == flips[2][0] == flips[2][1] == ("Flip(sim_card)", "FAILURE")
+    assert flips[0][-1] == flips[2][-1] == ("Flip(sim_card)", "SUCCESS")
+
+
 @sim
 @pytest.mark.parametrize(("teacher", "goal", "options"), [
     ("front_camera", "front_camera", {}),

@@ -377,6 +377,13 @@ def test_flips_fail_sometimes_by_seed() -> None:
     assert again == outcomes[0]
 
 
+def test_flip_slips_forces_the_first_attempts_to_slip() -> None:
+    _, free = flip_task(AssemblyWorld(1, sim_card_face_down=True, flip_failure_rate=0.0))
+    assert free == [Status.SUCCESS]
+    _, forced = flip_task(AssemblyWorld(1, sim_card_face_down=True, flip_failure_rate=0.0, flip_slips=2))
+    assert forced == [Status.FAILURE, Status.FAILURE, Status.SUCCESS]
+
+
 def test_flip_requires_the_part_on_the_platform() -> None:
     world = AssemblyWorld(0, sim_card_face_down=True)
     assert run(world, "flip", part="sim_card") is Status.FAILURE  # still in the material box
