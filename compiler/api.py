@@ -2,6 +2,9 @@
 
 Every function returns a result holding diagnostics; none raises for bad
 user input.  The CLI (``cli.py``) only maps results to output and exit codes.
+One thing is not the input's fault and raises: asking for an optimisation
+level whose passes need a package that is not installed (``-O2`` without
+pyeda) raises :class:`skillc.compiler.passes.PassUnavailable`.
 """
 
 from __future__ import annotations
@@ -114,13 +117,26 @@ def choose_main(
     return None
 
 
+def _require_level(level: int) -> None:
+    """Raise ``PassUnavailable`` now when ``-O<level>`` cannot run (before any work is done)."""
+    if level > 0:
+        from .passes import require_level
+
+        require_level(level)
+
+
 @no_cyclic_gc()
 def compile_program(
     result: CompileResult, main: str | None, level: int = 0, dump_after: str | None = None
 ) -> CompileResult:
-    """Optimise (``level`` 0–2, see ``docs/optimiser.md``) and lower a checked program to XML."""
+    """Optimise (``level`` 0–2, see ``docs/optimiser.md``) and lower a checked program to XML.
+
+    Raises :class:`skillc.compiler.passes.PassUnavailable` when a pass of ``level``
+    needs a package that is not installed (pyeda for ``-O2``).
+    """
     from .backends.btcpp_xml import emit_xml
 
+    _require_level(level)
     if result.program is None or result.scope is None or not result.ok:
         return result
     chosen = choose_main(result.program, result.scope, main, result.sink)
@@ -150,7 +166,12 @@ def compile_program(
 def compile_path(
     path: Path, main: str | None = None, level: int = 0, dump_after: str | None = None
 ) -> CompileResult:
-    """Compile a `.skill` file to BehaviorTree.CPP v4 XML text (``-O<level>``)."""
+    """Compile a `.skill` file to BehaviorTree.CPP v4 XML text (``-O<level>``).
+
+    Raises :class:`skillc.compiler.passes.PassUnavailable` when ``-O<level>``
+    cannot run here (``-O2`` without pyeda), before reading the file.
+    """
+    _require_level(level)
     checked = check_path(path)
     result = CompileResult(sink=checked.sink, program=checked.program, scope=checked.scope)
     return compile_program(result, main, level, dump_after)
@@ -165,7 +186,8 @@ def compile_text(
     level: int = 0,
     dump_after: str | None = None,
 ) -> CompileResult:
-    """Compile source text to XML text (``-O<level>``)."""
+    """Compile source text to XML text (``-O<level>``); raises like :func:`compile_path`."""
+    _require_level(level)
     checked = check_text(text, shown, base_dir)
     result = CompileResult(sink=checked.sink, program=checked.program, scope=checked.scope)
     return compile_program(result, main, level, dump_after)

@@ -6,33 +6,57 @@ Diagnostics go to stderr; results (XML, source, tables) to stdout or ``-o``.
 
 from __future__ import annotations
 
+import errno
 import json
 import os
+import secrets
+import stat
 import sys
-import tempfile
 from pathlib import Path
 
 import click
 
 from . import api
 from .diagnostics import DiagnosticSink
-from .passes import PASS_NAMES, PASSES, passes_at
+from .passes import PASS_NAMES, PASSES, PassUnavailable, passes_at
 
 EXIT_OK, EXIT_DIAGNOSTICS, EXIT_USAGE = 0, 1, 2
+_O_BINARY = getattr(os, "O_BINARY", 0)  # Windows: no newline translation
+
+
+def _create_temporary(path: Path) -> tuple[int, Path]:
+    """A new, empty file beside ``path``, made like ``open(…, "x")`` makes one (the umask applies)."""
+    for _ in range(100):
+        tmp = path.parent / f".{path.name}.{secrets.token_hex(4)}.tmp"
+        try:
+            return os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | _O_BINARY, 0o666), tmp
+        except FileExistsError:
+            continue
+    raise FileExistsError(errno.EEXIST, "no free temporary file name", str(path.parent))
 
 
 def write_atomically(path: Path, data: bytes) -> None:
-    """Write a file so that readers see the old or the new content, never a torn one."""
+    """Write a file so that readers see the old or the new content, never a torn one.
+
+    A new file gets the mode ``open()`` would give it (0666 less the umask); a
+    file that is replaced keeps its mode.
+    """
     path = path.resolve()
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        mode: int | None = stat.S_IMODE(path.stat().st_mode)
+    except FileNotFoundError:
+        mode = None
+    fd, tmp = _create_temporary(path)
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
             handle.flush()
             os.fsync(handle.fileno())
+        if mode is not None:
+            os.chmod(tmp, mode)
         os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        tmp.unlink(missing_ok=True)
         raise
 
 
@@ -123,12 +147,16 @@ def compile_command(
     Every skill, primitive and task the file defines or uses becomes a
     <BehaviorTree>; <TreeNodesModel> declares every leaf and subtree with typed
     ports.  The output is deterministic.  -O1/-O2 run the optimiser first
-    (docs/optimiser.md); -O0, the default, gives the unoptimised tree.
+    (docs/optimiser.md); -O0, the default, gives the unoptimised tree.  -O2
+    needs pyeda (pip install 'skillc[learn]'): without it the command fails.
     """
     if dump_after is not None and dump_after not in [p.name for p in passes_at(level)]:
         needed = next(p.level for p in PASSES if p.name == dump_after)
         raise click.UsageError(f"--dump-ir-after {dump_after}: that pass runs at -O{needed}")
-    result = api.compile_path(file, main, level, dump_after)
+    try:
+        result = api.compile_path(file, main, level, dump_after)
+    except PassUnavailable as err:  # -O2 without pyeda: an error, never a quietly smaller -O2
+        raise click.ClickException(str(err)) from err
     for dump in result.ir_dumps:
         sys.stderr.write(dump)
     _report(result.sink)

@@ -13,6 +13,7 @@ The canonical textual form of the IR is `.skill` source, printed by
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Literal as TypingLiteral
 
@@ -72,10 +73,30 @@ class Name:
 
 @dataclass(frozen=True, slots=True)
 class Literal:
-    """A literal value: ``true``, ``3``, ``0.02``, ``"text"``."""
+    """A literal value: ``true``, ``3``, ``0.02``, ``"text"``.
+
+    Two literals are equal only when their values have the same Python type
+    (and, for floats, the same sign): Python's ``1 == True == 1.0`` (and
+    ``0.0 == -0.0``) would make ``f(1)``, ``f(true)`` and ``f(1.0)`` equal IR,
+    but they are different XML texts, and a ``double`` SubTree port rejects
+    the int.  The hash follows the same rule.
+    """
 
     value: bool | int | float | str
     origin: Origin = _origin()
+
+    def _key(self) -> tuple[type, bool | int | float | str, float]:
+        value = self.value
+        sign = math.copysign(1.0, value) if type(value) is float else 1.0
+        return (type(value), value, sign)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Literal) or other.__class__ is not self.__class__:
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
 
 
 Value = Name | Literal

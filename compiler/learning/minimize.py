@@ -15,9 +15,9 @@ Methods:
 
 * ``espresso`` — UC Berkeley's heuristic minimiser (pyeda's C port): near
   minimal, fast on hundreds of variables.  The default.  (pyeda's port can
-  return one of two covers depending on state left by its previous call;
-  :func:`minimize` runs it twice and keeps the smaller, so the result is
-  deterministic.)
+  return one of two covers depending on one bit of state that earlier calls
+  leave behind; :func:`minimize` runs it so that it sees both and keeps the
+  smaller, so the result is deterministic: see :func:`_espresso`.)
 * ``exact`` — Quine–McCluskey: all prime implicants from the minterms, then a
   minimum cover (fewest cubes, then fewest literals) by branch and bound.
   Exponential; it gives up with :class:`MinimizationTimeout` when it runs
@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Iterable, Sequence
+from typing import Any
 
 Cube = str
 """One product term: a character per variable, ``'1'``, ``'0'`` or ``'-'``."""
@@ -155,6 +156,22 @@ def minimize(
 _PC = {"0": 1, "1": 2, "-": 3}
 _PC_BACK = {1: "0", 2: "1", 3: "-"}
 
+ESPRESSO_CONFIG: dict[str, bool] = {
+    "single_expand": False,
+    "remove_essential": False,
+    "force_irredundant": False,
+    "unwrap_onset": False,
+    "recompute_onset": False,
+    "use_super_gasp": False,
+    "skip_make_sparse": False,
+}
+"""Espresso's options, set before every run (they are process-wide; these are its defaults)."""
+
+
+def _flip_reduce_order(esp: Any) -> None:
+    """Run Espresso once on a one-cube function: exactly one ``reduce`` step, one flip."""
+    esp.espresso(1, 1, [((2,), (1,))], intype=esp.FTYPE)
+
 
 def _espresso(on: list[Cube], n_vars: int, off: list[Cube] | None, dc: list[Cube]) -> list[Cube]:
     from pyeda.boolalg import espresso as esp
@@ -170,12 +187,19 @@ def _espresso(on: list[Cube], n_vars: int, off: list[Cube] | None, dc: list[Cube
     else:
         cover.extend((pc(c), (2,)) for c in sorted(dc))
         intype = esp.FTYPE | esp.DTYPE if dc else esp.FTYPE
-    # pyeda 0.29's Espresso reads memory it has not initialised (its set families are
-    # recycled between calls), so some inputs give one of two covers, alternately, call after
-    # call.  Running it twice and keeping the smaller cover (ties by text) gives the same answer
-    # whatever ran before: the learned files stay byte-identical.
+    # pyeda 0.29's Espresso keeps one bit of state between calls: `static bool toggle` in
+    # reduce.c, flipped by every `reduce` step, picks one of two cube orders for the next one.
+    # So a function can give one cover or another depending on every Espresso call made
+    # earlier in the process.  The result is a function of the input and that bit; runs
+    # X, X, flip, X see both values of it (if the first X flips it an even number of times,
+    # the second X starts like the first, and the one-step flip gives the other value), and
+    # the smallest cover (fewest cubes, then literals, then text) is the same whatever ran
+    # before.  The options are process-wide too (pyeda's `espresso_exprs` changes them).
+    esp.set_config(**ESPRESSO_CONFIG)
     results = []
-    for _ in range(2):
+    for flip in (False, False, True):
+        if flip:
+            _flip_reduce_order(esp)
         found = esp.espresso(n_vars, 1, cover, intype=intype)
         results.append(sorted("".join(_PC_BACK[v] for v in inputs) for inputs, _ in found))
     return min(results, key=lambda r: (len(r), literal_count(r), r))

@@ -7,7 +7,18 @@ the order of :data:`PASSES`, until a round changes nothing.  See
 
 from __future__ import annotations
 
-from .manager import LEVELS, MAX_ROUNDS, PASS_NAMES, PASSES, Pass, dump_program, optimize, passes_at
+from .manager import (
+    LEVELS,
+    MAX_ROUNDS,
+    PASS_NAMES,
+    PASSES,
+    Pass,
+    dump_program,
+    optimize,
+    passes_at,
+    require_level,
+)
+from .rewrite import PassUnavailable
 
 __all__ = [
     "LEVELS",
@@ -15,7 +26,9 @@ __all__ = [
     "PASSES",
     "PASS_NAMES",
     "Pass",
+    "PassUnavailable",
     "dump_program",
     "optimize",
     "passes_at",
+    "require_level",
 ]

@@ -48,7 +48,6 @@ from .rewrite import (
     map_cond_operands,
     map_definitions,
     same_body,
-    same_tree,
     scope_of,
     with_bodies,
     with_cond,
@@ -204,7 +203,7 @@ class _Rewriter:
                 return as_stmt(then)
             return as_stmt(orelse) if orelse is not None else ir.Fail(origin=stmt.origin)
         other = orelse if orelse is not None else (ir.Fail(),)
-        if same_tree(then, other):
+        if then == other:
             return as_stmt(then)  # the condition is pure: only the branch matters
         if then == (ir.Succeed(),) and other == (ir.Fail(),):
             return ir.Check(cond, origin=stmt.origin)

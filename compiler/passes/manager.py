@@ -22,7 +22,7 @@ from .dead_branches import dead_branches
 from .drop_unused import drop_unused
 from .flatten import flatten
 from .merge_subtrees import merge_subtrees
-from .minimize_conditions import minimize_conditions
+from .minimize_conditions import minimize_conditions, require_pyeda
 from .rewrite import log
 
 PassFunction = Callable[..., ir.Program]
@@ -30,11 +30,16 @@ PassFunction = Callable[..., ir.Program]
 
 @dataclass(frozen=True)
 class Pass:
-    """One pass: its function (named like its module), the level that enables it, a summary."""
+    """One pass: its function (named like its module), the level that enables it, a summary.
+
+    ``requires``, when given, raises :class:`~.rewrite.PassUnavailable` if a package the
+    pass needs is missing; :func:`optimize` calls it before running anything.
+    """
 
     function: PassFunction
     level: int
     summary: str
+    requires: Callable[[], None] | None = None
     options: frozenset[str] = field(init=False)
 
     def __post_init__(self) -> None:
@@ -49,7 +54,8 @@ class Pass:
 
 
 PASSES: tuple[Pass, ...] = (
-    Pass(minimize_conditions, 2, "minimise conditions with Espresso (checked with pyeda)"),
+    Pass(minimize_conditions, 2, "minimise conditions with Espresso (checked with pyeda)",
+         requires=require_pyeda),
     Pass(dead_branches, 1, "fold constants, drop unreachable statements and no-op decorators"),
     Pass(flatten, 1, "splice nested sequences/fallbacks and nested and/or"),
     Pass(merge_subtrees, 2, "share repeated blocks and equal skills as one subtree"),
@@ -67,6 +73,13 @@ MAX_ROUNDS = 10
 def passes_at(level: int) -> tuple[Pass, ...]:
     """The passes that ``-O<level>`` runs, in order."""
     return tuple(p for p in PASSES if p.level <= level)
+
+
+def require_level(level: int) -> None:
+    """Raise :class:`~.rewrite.PassUnavailable` when a pass of ``-O<level>`` lacks a package it needs."""
+    for p in passes_at(level):
+        if p.requires is not None:
+            p.requires()
 
 
 def _to_stderr(text: str) -> None:
@@ -95,12 +108,14 @@ def optimize(
     ``keep`` names definitions that must survive as they are (the ``--main``
     tree).  With ``dump_after``, the program is printed as `.skill` source
     after every run of that pass (one per round), through ``on_dump``
-    (default: standard error).
+    (default: standard error).  Raises :class:`~.rewrite.PassUnavailable` before any
+    pass runs when one of them needs a package that is not installed.
     """
     if level not in LEVELS:
         raise ValueError(f"optimisation level must be one of {LEVELS}, not {level}")
     if dump_after is not None and dump_after not in PASS_NAMES:
         raise ValueError(f"unknown pass `{dump_after}`; passes: {', '.join(PASS_NAMES)}")
+    require_level(level)
     dump = on_dump if on_dump is not None else _to_stderr
     options = {"keep": frozenset(keep)}
     enabled = passes_at(level)

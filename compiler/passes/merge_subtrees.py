@@ -47,7 +47,6 @@ from .rewrite import (
     body_context,
     emitted_definitions,
     entry_points,
-    literal_types,
     log,
     names_in_cond,
     names_in_stmt,
@@ -88,14 +87,13 @@ def canonical_definition(defn: ir.Primitive | ir.Skill) -> Hashable:
     if isinstance(defn, ir.Primitive):
         return (
             "primitive",
-            literal_types(defn),
             params,
             _rename_cond(defn.requires, mapping) if defn.requires is not None else None,
             _rename_cond(defn.skip_when, mapping) if defn.skip_when is not None else None,
             _rename_call(defn.do, mapping) if defn.do is not None else None,
         )
     return ("task" if defn.is_task else "skill", params,
-            tuple(_rename_stmt(s, mapping) for s in defn.body), literal_types(defn))
+            tuple(_rename_stmt(s, mapping) for s in defn.body))
 
 
 def equal_definitions(program: ir.Program) -> list[list[str]]:
@@ -241,7 +239,7 @@ class _Info:
     """What the scan knows about one statement."""
 
     sid: int
-    """Structure id: equal for structurally equal statements (literal types included)."""
+    """Structure id: equal for structurally equal statements (``ir`` equality)."""
     size: int
     names: tuple[str, ...]
     """Bare names used as values, in order of first appearance."""
@@ -316,8 +314,7 @@ class _Scan:
             getattr(stmt, f.name) for f in dataclasses.fields(stmt)
             if f.compare and f.name not in _BODY_FIELDS
         )
-        key = (type(stmt), fixed, literal_types(fixed),
-               tuple(tuple(i.sid for i in b) for b in inner))
+        key = (type(stmt), fixed, tuple(tuple(i.sid for i in b) for b in inner))
         sid = self.structures.setdefault(key, len(self.structures))
         sizes = {id(s): i.size for b, infos in zip(bodies, inner, strict=True)
                  for s, i in zip(b, infos, strict=True)}

@@ -26,6 +26,12 @@ others first; only the result of the condition is preserved.
 **Budgets** (STYLE habit 11): over :data:`ATOM_BUDGET` distinct atoms, or
 when either normal form may exceed :data:`DNF_BUDGET` terms, the condition
 is kept and a note is logged.
+
+**pyeda** (the ``learn`` and ``sim`` extras) is required: without it the pass
+raises :class:`~.rewrite.PassUnavailable` rather than doing less than asked.
+Espresso runs through :func:`skillc.compiler.learning.minimize.minimize`,
+whose result does not depend on earlier Espresso calls in the process, so
+``-O2`` gives byte-identical output for the same input.
 """
 
 from __future__ import annotations
@@ -40,6 +46,7 @@ from ..backends.btcpp_xml import bind_arguments
 from ..typecheck import Scope
 from .rewrite import (
     Context,
+    PassUnavailable,
     body_context,
     cond_size,
     log,
@@ -63,13 +70,17 @@ Literal = tuple[int, bool]
 Term = frozenset[Literal]
 
 
-def minimize_conditions(program: ir.Program) -> ir.Program:
-    """Minimise every condition expression of the program (when it gets smaller)."""
+def require_pyeda() -> None:
+    """Raise :class:`PassUnavailable` when pyeda cannot be imported."""
     try:
         import pyeda.inter  # noqa: F401  (loaded here: `skillc` starts without it)
-    except ImportError:
-        log.info("minimize_conditions: skipped, pyeda is not installed")
-        return program
+    except ImportError as err:
+        raise PassUnavailable("minimize_conditions", 2, "pyeda", "learn") from err
+
+
+def minimize_conditions(program: ir.Program) -> ir.Program:
+    """Minimise every condition expression of the program (when it gets smaller)."""
+    require_pyeda()
     return map_definitions(program, _Minimizer(scope_of(program)).definition)
 
 
@@ -168,13 +179,13 @@ class _Minimizer:
         function = self.to_pyeda(cond, index, variables)
         candidates: list[ir.Cond] = []
         if positive <= DNF_BUDGET:
-            cover = _cover(function)
+            cover = _cover(function, len(atoms))
             if isinstance(cover, bool):
                 candidates.append(ir.Const(cover))
             else:
                 candidates.append(_factor(cover, atoms, ir.And, ir.Or))
         if negative <= DNF_BUDGET:
-            cover = _cover(Not(function))
+            cover = _cover(Not(function), len(atoms))
             if isinstance(cover, bool):
                 candidates.append(ir.Const(not cover))
             else:
@@ -229,26 +240,36 @@ def _terms(cond: ir.Cond, positive: bool) -> int:
     return 1
 
 
-def _cover(function: Any) -> list[Term] | bool:
-    """Espresso's minimal cover of a function (True/False for a constant)."""
-    from pyeda.boolalg.expr import AndOp, OrOp
-    from pyeda.inter import espresso_exprs
+def _cover(function: Any, n_atoms: int) -> list[Term] | bool:
+    """A minimal cover of a function of atoms ``0 … n_atoms-1`` (True/False for a constant).
+
+    The minimiser is :func:`~skillc.compiler.learning.minimize.minimize` (Espresso), the
+    one that ``skillc learn`` uses: its result depends only on the function, not on the
+    Espresso calls made before it in the process.
+    """
+    from ..learning.minimize import minimize
 
     dnf = function.to_dnf()
     if dnf.is_one():
         return True
     if dnf.is_zero():
         return False
-    (minimal,) = espresso_exprs(dnf)
-    if minimal.is_one():  # a tautology that the normal form did not reveal
-        return True
-    if minimal.is_zero():
+    cubes: list[str] = []
+    for term in dnf.cover:
+        literals = dict(map(_literal, term))
+        if len(literals) < len(term):
+            continue  # `x and not x`: the term is empty
+        cubes.append("".join(
+            "-" if i not in literals else "1" if literals[i] else "0" for i in range(n_atoms)
+        ))
+    minimal = minimize(cubes, n_atoms, "espresso")
+    if not minimal:
         return False
-    terms = minimal.xs if isinstance(minimal, OrOp) else (minimal,)
-    cover: list[Term] = []
-    for term in terms:
-        literals = term.xs if isinstance(term, AndOp) else (term,)
-        cover.append(frozenset(_literal(lit) for lit in literals))
+    if any(cube.count("-") == n_atoms for cube in minimal):
+        return True  # a tautology that the normal form did not reveal
+    cover = [
+        frozenset((i, c == "1") for i, c in enumerate(cube) if c != "-") for cube in minimal
+    ]
     return sorted(cover, key=_term_order)
 
 

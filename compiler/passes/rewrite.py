@@ -33,6 +33,26 @@ from ..typecheck import Scope, build_scope, reachable
 log = logging.getLogger("skillc.compiler.passes")
 """Notes of the passes (budgets exceeded, rewrites refused) go to this logger."""
 
+
+class PassUnavailable(RuntimeError):
+    """A pass that the requested level runs needs a package that is not installed.
+
+    The optimiser never skips such a pass quietly: ``-O2`` without pyeda is an
+    error, not a smaller optimisation.  ``str(error)`` is one line that says
+    what to install, or which level to use instead.
+    """
+
+    def __init__(self, pass_name: str, level: int, package: str, extra: str) -> None:
+        super().__init__(
+            f"-O{level} needs {package} for the {pass_name} pass, and {package} is not "
+            f"installed: pip install 'skillc[{extra}]', or use -O{level - 1}"
+        )
+        self.pass_name = pass_name
+        self.level = level
+        self.package = package
+        self.extra = extra
+
+
 # --------------------------------------------------------------------------- program level
 
 
@@ -247,38 +267,6 @@ def definition_size(defn: ir.Primitive | ir.Skill) -> int:
     if defn.requires is not None:
         size += 1 + cond_size(defn.requires)
     return size
-
-
-# --------------------------------------------------------------------------- equality
-
-
-def literal_types(node: object) -> tuple[str, ...]:
-    """The Python types of every literal value inside an IR node (or tuple), in order.
-
-    IR equality compares literal values with Python's ``==``, so ``Literal(2)``,
-    ``Literal(2.0)`` and ``Literal(True)`` are equal; in the XML they are the
-    different texts ``2``, ``2.0`` and ``true`` (a ``<SubTree>`` port stores ``2``
-    as an int, which a ``double`` port refuses).  Passes that reuse one of two
-    equal subtrees for the other compare these types too.
-    """
-    out: list[str] = []
-    stack: list[object] = [node]
-    while stack:
-        item = stack.pop()
-        if isinstance(item, tuple):
-            stack.extend(reversed(item))
-        elif isinstance(item, ir.Literal):
-            out.append(type(item.value).__name__)
-        elif dataclasses.is_dataclass(item) and not isinstance(item, type | ir.Origin):
-            stack.extend(
-                reversed([getattr(item, f.name) for f in dataclasses.fields(item) if f.compare])
-            )
-    return tuple(out)
-
-
-def same_tree(a: object, b: object) -> bool:
-    """Structural equality that also tells ``2`` from ``2.0`` and ``true`` from ``1``."""
-    return a == b and literal_types(a) == literal_types(b)
 
 
 # --------------------------------------------------------------------------- names

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -104,3 +106,41 @@ def test_main_survives_drop_unused(tmp_path: Path) -> None:
     code, out, err = _run(["compile", "-O1", "--main", "helper", "t.skill"], tmp_path)
     assert code == 0, err
     assert 'main_tree_to_execute="helper"' in out and '<BehaviorTree ID="helper">' in out
+
+
+def test_O2_without_pyeda_is_a_one_line_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A base install has no pyeda: -O2 fails (exit 1) and says what to do; -O1 still works."""
+    (tmp_path / "t.skill").write_text(
+        "condition a()\naction x()\ntask t { check a() or a()\n x() }\n", encoding="utf-8"
+    )
+    monkeypatch.setitem(sys.modules, "pyeda.inter", None)  # the import raises ImportError
+    code, out, err = _run(["compile", "-O2", "t.skill", "-o", "t.xml"], tmp_path)
+    assert code == 1
+    assert out == ""
+    assert err.count("\n") == 1 and err.startswith("Error: -O2 needs pyeda")
+    assert "pip install 'skillc[learn]'" in err and "-O1" in err
+    assert not (tmp_path / "t.xml").exists()
+    code, out, err = _run(["compile", "-O1", "t.skill"], tmp_path)
+    assert code == 0, err
+    assert "<BehaviorTree" in out
+
+
+def test_O2_without_pyeda_in_a_fresh_process(tmp_path: Path) -> None:
+    """The same through the real entry point, with pyeda blocked before anything imports it."""
+    (tmp_path / "t.skill").write_text("condition a()\ntask t { check a() }\n", encoding="utf-8")
+    code = (
+        "import sys; sys.modules['pyeda'] = None; sys.modules['pyeda.inter'] = None\n"
+        "from skillc.compiler.cli import main\n"
+        "sys.argv = ['skillc'] + sys.argv[1:]\n"
+        "main()\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code, "compile", "-O2", str(tmp_path / "t.skill")],
+                         capture_output=True, text=True, timeout=120, check=False)
+    assert run.returncode == 1
+    assert run.stdout == ""
+    assert run.stderr.splitlines() == [
+        "Error: -O2 needs pyeda for the minimize_conditions pass, and pyeda is not installed: "
+        "pip install 'skillc[learn]', or use -O1"
+    ]

@@ -10,7 +10,14 @@ import pytest
 from skillc.compiler import api, ir
 from skillc.compiler.backends.skill_source import format_module
 from skillc.compiler.diagnostics import DiagnosticSink
-from skillc.compiler.passes import PASS_NAMES, PASSES, dump_program, optimize, passes_at
+from skillc.compiler.passes import (
+    PASS_NAMES,
+    PASSES,
+    PassUnavailable,
+    dump_program,
+    optimize,
+    passes_at,
+)
 from skillc.compiler.passes import minimize_conditions as minimize_module
 from skillc.compiler.passes.dead_branches import dead_branches
 from skillc.compiler.passes.drop_unused import drop_unused
@@ -220,14 +227,33 @@ def test_minimize_refuses_a_rewrite_that_is_not_equivalent(
     assert "not equivalent" in caplog.text
 
 
-def test_minimize_without_pyeda_keeps_the_program(
-    caplog: pytest.LogCaptureFixture, monkeypatch: pytest.MonkeyPatch
-) -> None:
+def test_minimize_without_pyeda_is_an_error(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Without pyeda, -O2 fails loudly: it never quietly skips the pass."""
     monkeypatch.setitem(sys.modules, "pyeda.inter", None)  # the import raises ImportError
     prog = program("task t { check a() or a() }")
-    with caplog.at_level(logging.INFO, logger="skillc.compiler.passes"):
-        assert minimize_conditions(prog) is prog
-    assert "pyeda is not installed" in caplog.text
+    with pytest.raises(PassUnavailable) as caught:
+        minimize_conditions(prog)
+    message = str(caught.value)
+    assert "\n" not in message
+    assert "pyeda" in message and "pip install 'skillc[learn]'" in message and "-O1" in message
+    assert (caught.value.pass_name, caught.value.package) == ("minimize_conditions", "pyeda")
+    with pytest.raises(PassUnavailable):
+        optimize(prog, 2)
+    with pytest.raises(PassUnavailable):
+        api.compile_text(LEAVES + "task t { check a() or a() }", level=2)
+    # the other levels do not need pyeda
+    assert "check a() or a()" in body(optimize(prog, 1))
+    result = api.compile_text(LEAVES + "task t { check a() or a() }", level=1)
+    assert result.ok and result.xml is not None
+
+
+def test_without_pyeda_the_api_fails_before_reading_the_file(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    monkeypatch.setitem(sys.modules, "pyeda.inter", None)
+    with pytest.raises(PassUnavailable):
+        api.compile_path(tmp_path / "missing.skill", level=2)
+    assert not api.compile_path(tmp_path / "missing.skill", level=1).ok  # a diagnostic
 
 
 # --------------------------------------------------------------------------- dead_branches
@@ -561,6 +587,51 @@ task t { u1(); u2(); if a() { s(2) } else { s(2.0) } }
     assert "skill u2()" in text  # not merged into u1 by value equality
     assert "if a() {" in text
     assert canonical_definition(_skill(prog, "u1")) != canonical_definition(_skill(prog, "u2"))
+
+
+@pytest.mark.parametrize("other", ["true", "1.0"])
+def test_merge_tells_int_bool_and_float_literals_apart(other: str) -> None:
+    """`f(1)` is merged with `f(1)`, never with `f(true)` or `f(1.0)` (IR equality is typed).
+
+    The program is ill-typed on purpose (``f`` takes an Int): the pass compares IR.
+    """
+    checked = api.check_text(LEAVES + f"""
+action f(v: Int)
+skill u1() {{ f(1); x(); y(); x() }}
+skill u2() {{ f({other}); x(); y(); x() }}
+skill u3() {{ f(1); x(); y(); x() }}
+task t {{
+    u1(); u2(); u3()
+    fallback {{ check a(); f(1); y() }}
+    fallback {{ check a(); f({other}); y() }}
+    fallback {{ check a(); f(1); y() }}
+}}
+""")
+    assert checked.program is not None
+    assert equal_definitions(checked.program) == [["u1", "u3"]]
+    merged = merge_subtrees(checked.program)
+    assert body(merged, "u2") == f"f({other})\nx()\ny()\nx()"
+    assert "alias u3 = u1" in source(merged)
+    assert body(merged, "_shared_1") == "fallback {\n    check a()\n    f(1)\n    y()\n}"
+    assert body(merged, "t") == (
+        f"u1()\nu2()\nu1()\n_shared_1()\nfallback {{\n    check a()\n    f({other})\n"
+        "    y()\n}\n_shared_1()"
+    )
+
+
+def test_minimize_tells_int_from_float_atoms() -> None:
+    """`near(1)` and `near(1.0)` are different atoms, and the memo does not mix them up."""
+    prog = minimize_conditions(program("""
+condition near(d: Float)
+task t {
+    check near(1) or near(1) and a()
+    x()
+    check near(1.0) or near(1.0) and a()
+    x()
+    check near(1) or near(1.0)
+}
+"""))
+    assert body(prog) == "check near(1)\nx()\ncheck near(1.0)\nx()\ncheck near(1) or near(1.0)"
 
 
 def _skill(prog: ir.Program, name: str) -> ir.Skill:
