@@ -18,10 +18,9 @@ import dataclasses
 import random
 import sys
 import time
-from pathlib import Path
 
 from skillc.compiler import ir
-from skillc.compiler.api import check_text, compile_program, CompileResult
+from skillc.compiler.api import CompileResult, check_text, compile_program
 from skillc.compiler.diagnostics import DiagnosticSink
 from skillc.compiler.frontends.source import no_cyclic_gc, parse_module
 from skillc.compiler.typecheck import check_program

@@ -36,8 +36,12 @@ def _fail(message: str) -> NoReturn:
 
 def _compile(file: Path, main: str | None, level: int) -> Document:
     from skillc.compiler.api import compile_path  # lazy: the compiler is heavy
+    from skillc.compiler.passes import PassUnavailable
 
-    result = compile_path(file, main=main, level=level)
+    try:
+        result = compile_path(file, main=main, level=level)
+    except PassUnavailable as err:  # -O2 without pyeda: an error, never a quietly smaller -O2
+        _fail(f"{file}: error: {err}")
     if not result.ok or result.xml is None:
         click.echo(result.render(), err=True)
         raise SystemExit(1)

@@ -6,7 +6,6 @@ import re
 from pathlib import Path
 
 import pytest
-
 from skillc.compiler.api import compile_text
 
 ROOT = Path(__file__).parent.parent

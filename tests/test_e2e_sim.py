@@ -14,7 +14,6 @@ import pytest
 pytest.importorskip("mujoco", reason="the sim extra (mujoco) is not installed")
 
 from click.testing import CliRunner
-
 from skillc.compiler.api import compile_path
 from skillc.compiler.cli import cli
 from skillc.runtime.executor import run

@@ -17,7 +17,6 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-
 from skillc.compiler.cli import cli
 
 GOLDEN = Path(__file__).parent / "golden"
@@ -61,7 +60,7 @@ def test_compile(case: Path, update_goldens: bool) -> None:
 
 @pytest.mark.parametrize("case", _cases("diagnostics", ".skill"), ids=lambda p: p.stem)
 def test_diagnostics(case: Path, update_goldens: bool) -> None:
-    code, out, err = _run(["check", case.name], case.parent)
+    code, _out, err = _run(["check", case.name], case.parent)
     assert "Traceback" not in err
     _compare(case.with_suffix(".txt"), f"exit {code}\n{err}", update_goldens)
 
@@ -74,7 +73,7 @@ def test_fmt(case: Path, update_goldens: bool, tmp_path: Path) -> None:
     _compare(expected, out, update_goldens)
     again = tmp_path / case.name
     again.write_text(out, encoding="utf-8")
-    code, out2, err = _run(["fmt", "--check", again.name], tmp_path)
+    code, _out2, err = _run(["fmt", "--check", again.name], tmp_path)
     assert code == 0, f"formatting is not idempotent: {err}"
 
 

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from skillc.runtime.worlds.history import HistoryWorld, with_history
 from skillc.runtime.worlds import make_world
 from skillc.runtime.worlds.base import LeafSpec, Status
+from skillc.runtime.worlds.history import HistoryWorld, with_history
 
 
 def _leaf(world: HistoryWorld, leaf: str, ports: tuple[str, ...]) -> object:

@@ -173,3 +173,18 @@ def test_bad_skill_file(tmp_path: Path) -> None:
     result = invoke(path, "--world", "scripted")
     assert result.exit_code == 1
     assert "error" in result.stderr and "Traceback" not in result.output
+
+
+def test_run_O2_without_pyeda_is_an_error_not_a_smaller_O2(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import sys
+
+    pytest.importorskip("skillc.compiler.api", reason="the compiler API is not available")
+    path = tmp_path / "t.skill"
+    path.write_text("condition a()\naction x()\ntask t { check a() or a()\n x() }\n")
+    monkeypatch.setitem(sys.modules, "pyeda.inter", None)  # the import raises ImportError
+    result = invoke(path, "--world", "scripted", "-O2")
+    assert result.exit_code == 1
+    assert "-O2 needs pyeda" in result.stderr and "Traceback" not in result.output
+    assert invoke(path, "--world", "scripted", "-O1").exit_code == 0
