@@ -68,6 +68,9 @@ INT_MIN, INT_MAX = -(2**31), 2**31 - 1
 
 Callee = ir.LeafDecl | ir.Primitive | ir.Skill
 
+UNKNOWN_TYPE = "?"
+"""The type of a `set` key whose value was reported wrong: accepted anywhere (one mistake, one error)."""
+
 
 @dataclass
 class Scope:
@@ -387,8 +390,12 @@ class _Checker:
             self.check_call(stmt)
             return
         if isinstance(stmt, ir.Set):
+            owners = self.shared_member_owners(stmt.value)
+            if owners:
+                self.check_shared_member_set(stmt, owners)
+                return
             value_type = self.value_type(stmt.value)
-            self.locals.setdefault(stmt.key, value_type or "String")
+            self.locals.setdefault(stmt.key, value_type or UNKNOWN_TYPE)
             return
         for cond in ir.conditions_of(stmt):
             self.check_cond(cond)
@@ -445,6 +452,23 @@ class _Checker:
                         stmt.origin,
                         hint=f"use 1..{n}, or a negative count from the end (-1 = all)",
                     )
+
+    def check_shared_member_set(self, stmt: ir.Set, owners: list[str]) -> None:
+        """``set key = m`` where ``m`` is a member of several enums: the key's type decides."""
+        assert isinstance(stmt.value, ir.Name)
+        known = self.locals.get(stmt.key)
+        if known is not None:
+            self.check_value(stmt.value, known, f"`{stmt.key}`", {})
+            return
+        self.sink.add(
+            E_TYPE,
+            f"`{stmt.value.id}` is a member of {_owners_text(owners)}: "
+            f"the type of `{stmt.key}` is ambiguous",
+            stmt.value.origin,
+            hint="a member shared by several enums takes the type of the parameter it is "
+            f"passed to: pass `{stmt.value.id}` directly",
+        )
+        self.locals[stmt.key] = UNKNOWN_TYPE
 
     # ---- conditions
     def check_cond(self, cond: ir.Cond) -> None:
@@ -557,6 +581,16 @@ class _Checker:
             )
 
     # ---- values
+    def shared_member_owners(self, value: ir.Value) -> list[str]:
+        """The enums a bare name is a member of, when it is a member of several (else [])."""
+        if not isinstance(value, ir.Name):
+            return []
+        name = value.id
+        if name in self.locals or name in self.scope.symbols:
+            return []
+        owners = [e.name for e in self.scope.enums.values() if name in e.members]
+        return owners if len(owners) > 1 else []
+
     def value_type(self, value: ir.Value) -> str | None:
         """The type of a value in the current definition, or None after reporting it unknown."""
         if isinstance(value, ir.Literal):
@@ -584,7 +618,7 @@ class _Checker:
         if len(owners) == 1:
             return owners[0]
         if owners:
-            return None  # ambiguous without an expected type; caller resolves it
+            return None  # shared by several enums: check_value and `set` report it
         if name in self.scope.callable_names() or name in self.scope.enums:
             self.sink.add(
                 E_NOT_VALUE,
@@ -620,8 +654,20 @@ class _Checker:
                     or f"`{expected}` is one of {', '.join(enum.members)}",
                 )
                 return
+        owners = self.shared_member_owners(value)
+        if owners:
+            # Only an expected enum picks one of the enums sharing the name (above).
+            assert isinstance(value, ir.Name)
+            self.sink.add(
+                E_TYPE,
+                f"{what} expects {_article(expected)}, but `{value.id}` is a member of "
+                f"{_owners_text(owners)}",
+                value.origin,
+                hint=_member_hint(value.id, expected),
+            )
+            return
         actual = self.value_type(value)
-        if actual is None:
+        if actual is None or actual == UNKNOWN_TYPE:
             return
         if not accepts(expected, actual):
             shown = value.id if isinstance(value, ir.Name) else _literal_text(value.value)
@@ -631,12 +677,31 @@ class _Checker:
                 hint = f'world symbols are bare names: write `{text}`, not `"{text}"`'
             elif expected == "Object" and actual == "Location":
                 hint = "a location cannot be picked up; pass an `object`"
+            elif (
+                isinstance(value, ir.Name)
+                and value.id not in self.locals
+                and actual in self.scope.enums
+            ):
+                hint = _member_hint(value.id, expected)
             self.sink.add(
                 E_TYPE,
                 f"{what} expects {_article(expected)}, but `{shown}` is {_article(actual)}",
                 value.origin,
                 hint=hint,
             )
+
+
+def _owners_text(owners: list[str]) -> str:
+    """The enums that share a member, as the message names them: "the enums `A` and `B`"."""
+    names = [f"`{o}`" for o in owners]
+    return f"the enums {', '.join(names[:-1])} and {names[-1]}"
+
+
+def _member_hint(member: str, expected: str) -> str | None:
+    """The hint for an enum member passed where a built-in type is expected."""
+    if expected == "String":
+        return f'strings are quoted: write `"{member}"`, not `{member}`'
+    return None
 
 
 def _literal_text(value: bool | int | float | str) -> str:

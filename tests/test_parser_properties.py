@@ -11,11 +11,15 @@
 (b) Random bytes, random text and mutated valid programs: checking,
     compiling and formatting never raise, and every diagnostic has a position.
 
-Known bugs are kept out of the generator (see the ``xfail`` regression tests
-at the end): no trailing comma in a symbol list, no enum member shared by two
-enums, no port named ``name``/``ID``/``_x``, no control character, carriage
-return or U+2028 inside a string, no default naming a parameter, no
-object/location/leaf declaration after a skill.
+What the language rejects is kept out of the generator (see the regression
+tests at the end): no trailing comma in a symbol list, no port named
+``name``/``ID``/``_x``, no control character, carriage return or U+2028
+inside a string, no default naming a parameter, no `set` of a new key to a
+member shared by two enums (its type would be ambiguous); and it writes no
+object/location/leaf declaration after a skill.  Comments go
+everywhere a line can end: between statements and declarations, after an
+opening brace or parenthesis, at the end of a body, between a `}` and its
+`else`, and between the items of parameter, argument and member lists.
 
 Shrinking is off for the program properties: a generated program is large
 and its layout comes from a seeded Random, so shrinking makes little progress
@@ -136,7 +140,19 @@ class Gen:
         return self.rng.choice(["\n", "\n", "\n\n", "; ", ";\n", " ", " ;; ", "  # note {(\n", "\n# a comment\n"])
 
     def comma(self) -> str:
-        return "," + self.rng.choice([" ", "", "  ", "\n"])
+        return "," + self.rng.choice([" ", "", "  ", "\n", "  # after an item\n"])
+
+    def opening(self) -> str:
+        """After an opening bracket."""
+        return self.rng.choice(["", "", "", "  # first\n"])
+
+    def closing(self) -> str:
+        """Before a closing bracket."""
+        return self.rng.choice(["", "", "", "  # last\n", "\n# last\n"])
+
+    def else_(self) -> str:
+        """Between a `}` and its `else`."""
+        return self.rng.choice([" else ", " else ", " else ", "  # closed\nelse "])
 
     def trailing_comma(self) -> str:
         return self.rng.choice(["", "", ","])
@@ -145,7 +161,8 @@ class Gen:
     def type_names(self) -> list[str]:
         return [*TYPES, *self.enums]
 
-    def literal(self, type_name: str) -> str | None:
+    def literal(self, type_name: str, *, unshared: bool = False) -> str | None:
+        """A literal or global name of the type; ``unshared``: no member of two enums."""
         d = self.draw
         if type_name == "Bool":
             return d(st.sampled_from(["true", "false"]))
@@ -165,17 +182,19 @@ class Gen:
             return None
         # A local (parameter or `set` key) of the same name hides the global one.
         visible = [n for n in names if n not in self.locals]
+        if unshared:
+            visible = [n for n in visible if sum(n in ms for ms in self.enums.values()) < 2]
         assume(visible)
         return d(st.sampled_from(visible))
 
-    def value(self, type_name: str) -> str:
+    def value(self, type_name: str, *, unshared: bool = False) -> str:
         compatible = [
             n for n, t in self.locals.items()
             if t == type_name or (type_name == "Location" and t == "Object") or (type_name == "Float" and t == "Int")
         ]
         if compatible and self.draw(st.booleans()):
             return self.draw(st.sampled_from(compatible))
-        text = self.literal(type_name)
+        text = self.literal(type_name, unshared=unshared)
         assert text is not None
         return text
 
@@ -224,7 +243,9 @@ class Gen:
 
     def block(self, depth: int, indent: int) -> str:
         inner = self.body(depth + 1, indent + 1)
-        return "{" + self.rng.choice(["\n", " ", "\n\n"]) + inner + "\n" + "    " * (indent - 1) + "}"
+        pad = "    " * (indent - 1)
+        end = self.rng.choice(["", "", "", pad + "    # end of the block\n", "# end of the block\n"])
+        return "{" + self.rng.choice(["\n", " ", "\n\n", "  # open\n"]) + inner + "\n" + end + pad + "}"
 
     def stmt(self, depth: int, indent: int) -> str:
         d = self.draw
@@ -244,7 +265,8 @@ class Gen:
             keys = [k for k in LOCAL_NAMES if k not in self.reserved_for_defaults]
             key = d(st.sampled_from(keys))
             type_name = self.locals.get(key) or d(st.sampled_from(self.type_names()))
-            value = self.value(type_name)
+            # A shared member takes its type from the key, so a new key cannot take one.
+            value = self.value(type_name, unshared=key not in self.locals)
             self.locals.setdefault(key, type_name)
             return f"set {key}{self.rng.choice([' = ', '='])}{value}"
         if kind in ("succeed", "fail"):
@@ -257,7 +279,7 @@ class Gen:
         if kind == "while":
             text = f"while {self.cond()} {self.block(depth, indent + 1)}"
             if d(st.booleans()):
-                text += f" else {self.block(depth, indent + 1)}"
+                text += f"{self.else_()}{self.block(depth, indent + 1)}"
             return text
         if kind == "until":
             limit = f" max {d(st.integers(1, 20))}" if d(st.booleans()) else ""
@@ -296,9 +318,9 @@ class Gen:
         d = self.draw
         text = f"if {self.cond()} {self.block(depth, indent + 1)}"
         for _ in range(d(st.integers(0, 2))):
-            text += f" else if {self.cond()} {self.block(depth, indent + 1)}"
+            text += f"{self.else_()}if {self.cond()} {self.block(depth, indent + 1)}"
         if d(st.booleans()):
-            text += f" else {self.block(depth, indent + 1)}"
+            text += f"{self.else_()}{self.block(depth, indent + 1)}"
         return text
 
     # ---- declarations
@@ -325,7 +347,9 @@ class Gen:
             if has_default:
                 text += f" = {self.literal(type_name)}"
             parts.append(text)
-        return self.comma().join(parts) + (self.trailing_comma() if parts else "")
+        if not parts:
+            return ""
+        return self.opening() + self.comma().join(parts) + self.trailing_comma() + self.closing()
 
     def description(self) -> str:
         return string_text(self.draw(st.text(STRING_ALPHABET, max_size=20)))
@@ -336,8 +360,12 @@ class Gen:
         for _ in range(d(st.integers(0, 2))):
             name = next(self.names)
             members = [next(self.members) for _ in range(d(st.integers(1, 3)))]
+            if self.enums and d(st.booleans()):
+                # A member shared with the enum before: the expected type tells them apart.
+                members.insert(d(st.integers(0, len(members))), d(st.sampled_from(next(iter(self.enums.values())))))
             self.enums[name] = members
-            out.append(f"enum {name} {{ {self.comma().join(members)}{self.trailing_comma()} }}")
+            text = self.opening() + self.comma().join(members) + self.trailing_comma() + self.closing()
+            out.append(f"enum {name} {{ {text} }}")
         self.objects = [next(self.names) for _ in range(d(st.integers(1, 2)))]
         self.locations = [next(self.names) for _ in range(d(st.integers(1, 2)))]
         out.append("object " + self.comma().join(self.objects))
@@ -615,11 +643,41 @@ def test_float_overflow_round_trips_or_is_rejected() -> None:
         assert compile_xml(fmt(text)) == result.xml
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a comment at the end of an `if`/`while` body moves into the `else` body")
-def test_comment_stays_in_its_block() -> None:
-    text = "task t {\n    if true {\n        succeed\n        # end of then\n    } else {\n        fail\n    }\n}\n"
+@pytest.mark.parametrize("keyword", ["if", "while", "else if"])
+def test_comment_stays_in_its_block(keyword: str) -> None:
+    # Once a bug: a comment at the end of an `if`/`while` body moved into the `else` body.
+    head = "if false {\n        fail\n    } else if true" if keyword == "else if" else f"{keyword} true"
+    text = f"task t {{\n    {head} {{\n        succeed\n        # end of then\n    }} else {{\n        fail\n    }}\n}}\n"
     out = fmt(text)
-    assert out.index("# end of then") < out.index("} else {")
+    assert out == text
+    assert compile_xml(out) == compile_xml(text)
+
+
+def test_comment_after_a_branch_brace_ends_the_else_line() -> None:
+    text = "task t {\n    if true {\n        succeed\n    }  # then done\n    else {\n        # else\n        fail\n    }  # if done\n}\n"
+    out = fmt(text)
+    assert out == "task t {\n    if true {\n        succeed\n    } else {  # then done\n        # else\n        fail\n    }  # if done\n}\n"
+    assert fmt(out) == out
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "enum Mode {\n    a,  # first\n    # before b\n    b,\n    # after b\n}\n",
+        "action go(\n    x: Int,  # the x\n    # before y\n    y: Float = 1.0,\n    # after y\n) \"Go.\"\n",
+        "skill s(\n    x: Int,  # the x\n) {\n    succeed\n}  # end of s\n",
+        "primitive P(\n    # only x\n    x: Int,\n) {\n    do go(x)\n}\n",
+    ],
+    ids=["enum", "leaf", "skill", "primitive"],
+)
+def test_comments_stay_inside_lists(text: str) -> None:
+    # Once a bug: comments inside parameter and member lists moved below the declaration.
+    assert fmt(text) == text
+
+
+def test_lists_without_comments_inside_stay_on_one_line() -> None:
+    text = "enum Mode {\n    a,\n    b\n}  # modes\naction go(\n    x: Int\n)  # go\n"
+    assert fmt(text) == "enum Mode { a, b }  # modes\n\naction go(x: Int)  # go\n"
 
 
 @pytest.mark.parametrize("separator", ["\f", "\u2028", "\r"])
@@ -640,7 +698,7 @@ def test_end_of_file_position_after_unusual_line_breaks() -> None:
     assert diag.origin is not None and diag.origin.line == 3
 
 
-def test_literal_equality_is_loose_in_the_ir() -> None:
-    """Why :func:`strict` exists: the IR's dataclass equality treats 1, 1.0 and True as equal."""
-    assert ir.Literal(1) == ir.Literal(1.0) == ir.Literal(True)
+def test_literal_equality_is_typed_in_the_ir() -> None:
+    """The IR tells 1, 1.0 and True apart (tests/test_ir.py), and so does :func:`strict`."""
+    assert ir.Literal(1) != ir.Literal(1.0) and ir.Literal(1) != ir.Literal(True)
     assert strict(ir.Literal(1)) != strict(ir.Literal(1.0))

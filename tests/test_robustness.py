@@ -157,11 +157,41 @@ def test_ten_thousand_nots_fmt(tmp_path: Path) -> None:
     assert_refused(path, "E005", commands=("fmt",))
 
 
-@pytest.mark.xfail(strict=True, reason="bug: `not` chains escape the nesting limit: 300 `not`s compile to 300 nested Inverters (MAX_NESTING is 200)")
 def test_not_chains_count_towards_the_nesting_limit(tmp_path: Path) -> None:
+    # Once a bug: 300 `not`s compiled to 300 nested Inverters.  Each `not` is a level.
     path = tmp_path / "nots.skill"
     path.write_text(_nested_not(MAX_NESTING + 100), encoding="utf-8")
-    assert_refused(path, "E005", commands=("check",))
+    assert_refused(path, "E005")
+    stderr = run("check", path).stderr
+    # The same diagnostic as for braces: at the first `not` past the limit, with the hint.
+    col = len("    check ") + 4 * (MAX_NESTING - 1) + 1
+    assert f"nots.skill:3:{col}: error[E005]: nesting is deeper than {MAX_NESTING} levels" in stderr
+    assert "^^^" in stderr and "hint: split the skill into smaller skills" in stderr
+
+
+def test_not_chain_at_the_limit_is_accepted(tmp_path: Path) -> None:
+    # The task's braces, the `not`s and the call's parentheses: MAX_NESTING levels in all.
+    path = tmp_path / "nots.skill"
+    path.write_text(_nested_not(MAX_NESTING - 2), encoding="utf-8")
+    for command in COMMANDS:
+        assert run(command, path).exit_code == 0, command
+    assert run("compile", path).stdout.count("<Inverter>") == MAX_NESTING - 2
+    path.write_text(_nested_not(MAX_NESTING - 1), encoding="utf-8")
+    assert_refused(path, "E005")
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "condition a()\ntask t {\n" + "    check not a() and not (not a() or not true)\n" * 500 + "}\n",
+        "action go(x: String)\ntask t {\n" + "    set not = \"x\"\n    go(not)\n" * 500 + "}\n",
+    ],
+    ids=["sibling-nots", "not-as-a-name"],
+)
+def test_nots_that_do_not_nest_are_not_counted(tmp_path: Path, text: str) -> None:
+    path = tmp_path / "nots.skill"
+    path.write_text(text, encoding="utf-8")
+    assert "error[E005]" not in run("check", path).stderr
 
 
 def test_nesting_at_the_limit_is_accepted(tmp_path: Path) -> None:

@@ -144,10 +144,52 @@ def test_member_shared_by_two_enums_resolves_by_expected_type() -> None:
     assert errors("task t { a(idle) }\n", prelude) == ["E025"]
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a member shared by two enums passed where a String/Int is expected is silently accepted")
+SHARED = "enum A { on, off }\nenum B { on, idle }\naction say(text: String)\naction wait(ticks: Int)\naction a(x: A)\n"
+"""Two enums that share the member `on`."""
+
+
 def test_ambiguous_member_where_string_expected_is_an_error() -> None:
-    prelude = "enum A { on, off }\nenum B { on, idle }\naction say(text: String)\n"
-    assert errors("task t { say(on) }\n", prelude) == ["E024"]
+    # Once a bug: a member shared by two enums passed as a String was silently accepted.
+    (diag,) = check("task t { say(on) }\n", SHARED).sink.sorted()
+    assert diag.code.code == "E024"
+    assert diag.message == "`text` expects a String, but `on` is a member of the enums `A` and `B`"
+    assert diag.hint == 'strings are quoted: write `"on"`, not `on`'
+    assert diag.origin is not None and (diag.origin.col, diag.origin.end_col) == (14, 16)
+
+
+def test_ambiguous_member_where_int_or_symbol_expected_is_an_error() -> None:
+    assert errors("task t { wait(on) }\n", SHARED) == ["E024"]
+    assert errors("task t { wait(ticks=on) }\n", SHARED) == ["E024"]
+    assert errors("action go(w: Location)\ntask t { go(on) }\n", SHARED) == ["E024"]
+    assert errors("action s2(text: String = on)\n", SHARED) == ["E024"]
+
+
+def test_member_of_one_enum_where_string_expected_gets_a_hint() -> None:
+    (diag,) = check("task t { say(up) }\n").sink.sorted()
+    assert diag.message == "`text` expects a String, but `up` is a `Direction`"
+    assert diag.hint == 'strings are quoted: write `"up"`, not `up`'
+
+
+def test_shared_member_resolves_where_an_enum_is_expected() -> None:
+    # As an argument, a default, or a `set` of a key whose type is known.
+    assert codes("skill s(q: A = on) {\n    a(q)\n    a(on)\n    set q = on\n}\n", SHARED) == []
+
+
+def test_shared_member_of_another_enum_is_not_a_member() -> None:
+    assert errors("enum C { x }\naction c(m: C)\ntask t { c(on) }\n", SHARED) == ["E025"]
+
+
+def test_set_of_a_shared_member_is_ambiguous() -> None:
+    (diag,) = check("task t {\n    set v = on\n    a(v)\n}\n", SHARED).sink.sorted()
+    assert diag.code.code == "E024"
+    assert diag.message == "`on` is a member of the enums `A` and `B`: the type of `v` is ambiguous"
+    assert diag.hint is not None and "pass `on` directly" in diag.hint
+
+
+def test_a_symbol_or_local_named_like_a_shared_member_is_not_ambiguous() -> None:
+    assert codes("object on\naction pick(i: Object)\ntask t { pick(on) }\n", SHARED) == []
+    assert codes("skill s(on: String) { say(on) }\n", SHARED) == []
+    assert codes('task t {\n    set on = "x"\n    say(on)\n}\n', SHARED) == []
 
 
 def test_enum_parameter_passed_on() -> None:

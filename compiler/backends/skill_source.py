@@ -7,12 +7,16 @@ idempotent, and formatting then compiling gives byte-identical XML.
 Comments are not part of the IR; when formatting a parsed file the caller
 passes the comments lark saw, and they are put back before the declaration
 or statement that followed them (or at the end of the line they ended).
+With the positions of the source's closing brackets (:class:`Comments`) a
+comment also stays in the `if`/`while` branch, parameter list or enum it
+was written in: a list with a comment inside is printed one item a line.
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from bisect import bisect_left
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 from .. import ir
@@ -28,6 +32,33 @@ class Comment:
     line: int
     col: int
     text: str
+
+
+Position = tuple[int, int]
+"""A source position: (line, column), both 1-based."""
+
+
+class Comments(list[Comment]):
+    """The comments of a parsed file, and the positions the IR does not keep.
+
+    ``parens`` and ``braces`` are where each `)` and `}` of the file starts;
+    ``enum_members`` maps the position of an enum's name to those of its
+    members.  The printer uses them to tell a comment inside a parameter list,
+    an enum or an `if` branch from one just after it.
+    """
+
+    def __init__(
+        self,
+        comments: Iterable[Comment] = (),
+        *,
+        parens: Iterable[Position] = (),
+        braces: Iterable[Position] = (),
+        enum_members: Mapping[Position, tuple[Position, ...]] | None = None,
+    ) -> None:
+        super().__init__(comments)
+        self.parens = sorted(parens)
+        self.braces = sorted(braces)
+        self.enum_members = dict(enum_members or {})
 
 
 def format_value(value: ir.Value) -> str:
@@ -85,20 +116,52 @@ def format_cond(cond: ir.Cond, parent: int = 0) -> str:
     )
 
 
+def format_param(param: ir.Param) -> str:
+    """``b: U = default``."""
+    default = f" = {format_value(param.default)}" if param.default is not None else ""
+    return f"{param.name}: {param.type.name}{default}"
+
+
 def format_params(params: tuple[ir.Param, ...]) -> str:
     """``a: T, b: U = default``."""
-    return ", ".join(
-        f"{p.name}: {p.type.name}"
-        + (f" = {format_value(p.default)}" if p.default is not None else "")
-        for p in params
-    )
+    return ", ".join(format_param(p) for p in params)
 
 
 class _Printer:
     def __init__(self, comments: Iterable[Comment]) -> None:
         self.lines: list[str] = []
+        layout = comments if isinstance(comments, Comments) else Comments()
         self.comments = sorted(comments, key=lambda c: (c.line, c.col))
         self.next_comment = 0
+        self.parens = layout.parens
+        self.braces = layout.braces
+        self.enum_members = layout.enum_members
+
+    # ---- positions of the source's closing brackets
+    @staticmethod
+    def _closer(closers: list[Position], after: Position | None) -> Position | None:
+        """The first closer at or after ``after`` (None when unknown)."""
+        if after is None or not closers:
+            return None
+        index = bisect_left(closers, after)
+        return closers[index] if index < len(closers) else None
+
+    def _comment_before(self, position: Position | None) -> bool:
+        """Whether the next comment to place comes before ``position`` (a closer)."""
+        c = self._pending()
+        return c is not None and position is not None and (c.line, c.col) < position
+
+    def end_branch(self, body: ir.Body, owner: ir.Origin, depth: int) -> int:
+        """Place the comments before the `}` that ends a branch's body; return its line (0: unknown).
+
+        That brace is the first after the body's last statement (after the owner's
+        keyword when the body is empty): statements hold no braces but their blocks'.
+        """
+        brace = self._closer(self.braces, _body_end(body, owner))
+        if brace is None:
+            return 0
+        self.flush_before(brace[0], depth + 1)
+        return brace[0]
 
     # ---- comments
     def _pending(self) -> Comment | None:
@@ -173,27 +236,60 @@ class _Printer:
         c = self._pending()
         return c is not None and _line(a) <= c.line <= _line(b) and a.kind == "source"
 
+    def listing(
+        self,
+        head: str,
+        head_line: int,
+        items: list[tuple[str, int, int]],
+        close: Position,
+        tail: str,
+    ) -> None:
+        """A bracketed list with comments inside, one item a line (each with a comma).
+
+        ``items`` are (text, first source line, last source line); ``close`` is
+        where the closing bracket is, and ``tail`` the text of the last line.  A
+        comment after an item on its line stays after it; one on a line of its
+        own stays between the items it was between.
+        """
+        first_line = items[0][1] if items else close[0]
+        self.lines.append(head + (self.trailing(head_line) if first_line > head_line else ""))
+        for index, (text, first, last) in enumerate(items):
+            self.flush_before(first, 1)
+            next_first = items[index + 1][1] if index + 1 < len(items) else close[0]
+            self.lines.append(
+                INDENT + text + "," + (self.trailing(last) if next_first > last else "")
+            )
+        self.flush_before(close[0], 1)
+        self.lines.append(tail + self.trailing(close[0]))
+
+    def params_close(self, params: tuple[ir.Param, ...]) -> Position | None:
+        """The `)` of a parameter list with a comment inside, else None.
+
+        That `)` is the first after the last parameter: parameters hold none.
+        """
+        if not params:
+            return None
+        close = self._closer(self.parens, _param_end(params[-1]))
+        return close if self._comment_before(close) else None
+
+    def param_listing(
+        self, head: str, origin: ir.Origin, params: tuple[ir.Param, ...], close: Position, tail: str
+    ) -> None:
+        items = [
+            (format_param(p), _line(p.origin), (_param_end(p) or (_line(p.origin), 0))[0])
+            for p in params
+        ]
+        self.listing(head, _line(origin), items, close, tail)
+
     def decl(self, decl: ir.Decl, next_line: int) -> None:
+        # Comments before a declaration go first: what is left may lie inside it.
+        self.flush_before(_line(decl.origin), 0)
         if isinstance(decl, ir.Import):
             self.emit(0, f"import {format_literal(decl.path)}", decl.origin)
         elif isinstance(decl, ir.EnumDecl):
-            one_line = f"enum {decl.name} {{ {', '.join(decl.members)} }}"
-            if len(one_line) <= ONE_LINE_LIMIT:
-                self.emit(0, one_line, decl.origin)
-            else:
-                self.emit(0, f"enum {decl.name} {{", decl.origin)
-                for chunk in _wrap(decl.members, ONE_LINE_LIMIT - len(INDENT)):
-                    self.lines.append(INDENT + chunk)
-                self.lines.append("}")
+            self.enum(decl)
         elif isinstance(decl, ir.LeafDecl):
-            text = f"{decl.kind} {decl.name}({format_params(decl.params)})"
-            if decl.description is None:
-                self.emit(0, text, decl.origin)
-            elif len(text) + 1 + len(format_literal(decl.description)) <= ONE_LINE_LIMIT:
-                self.emit(0, text + " " + format_literal(decl.description), decl.origin)
-            else:
-                self.emit(0, text, decl.origin)
-                self.lines.append(INDENT + format_literal(decl.description))
+            self.leaf(decl)
         elif isinstance(decl, ir.Alias):
             self.emit(0, f"alias {decl.name} = {decl.target}", decl.origin)
         elif isinstance(decl, ir.Primitive):
@@ -203,30 +299,94 @@ class _Printer:
         else:  # pragma: no cover - every Decl is handled above
             raise TypeError(f"cannot print {type(decl).__name__}")
 
-    def primitive(self, prim: ir.Primitive, next_line: int) -> None:
-        head = f"primitive {prim.name}({format_params(prim.params)})"
-        clauses = _primitive_clauses(prim)
-        one_line = _one_line(prim)
-        if one_line is not None:
-            self.emit(0, one_line, prim.origin)
+    def enum(self, decl: ir.EnumDecl) -> None:
+        start = _start(decl.origin)
+        close = self._closer(self.braces, start)  # an enum holds no other `}`
+        members = self.enum_members.get(start) if start is not None else None
+        if close is not None and members is not None and self._comment_before(close):
+            items = [(m, pos[0], pos[0]) for m, pos in zip(decl.members, members, strict=True)]
+            self.listing(f"enum {decl.name} {{", _line(decl.origin), items, close, "}")
             return
-        self.emit(0, head + " {", prim.origin)
+        one_line = f"enum {decl.name} {{ {', '.join(decl.members)} }}"
+        if len(one_line) <= ONE_LINE_LIMIT:
+            self.emit(0, one_line, decl.origin)
+        else:
+            self.emit(0, f"enum {decl.name} {{", decl.origin)
+            for chunk in _wrap(decl.members, ONE_LINE_LIMIT - len(INDENT)):
+                self.lines.append(INDENT + chunk)
+            self.lines.append("}")
+        if close is not None:
+            self.lines[-1] += self.trailing(close[0])
+
+    def leaf(self, decl: ir.LeafDecl) -> None:
+        description = format_literal(decl.description) if decl.description is not None else None
+        close = self.params_close(decl.params)
+        if close is not None:
+            head = f"{decl.kind} {decl.name}("
+            tail = ")" if description is None else f") {description}"
+            self.param_listing(head, decl.origin, decl.params, close, tail)
+            return
+        text = f"{decl.kind} {decl.name}({format_params(decl.params)})"
+        if description is None:
+            lines = [text]
+        elif len(text) + 1 + len(description) <= ONE_LINE_LIMIT:
+            lines = [text + " " + description]
+        else:
+            lines = [text, INDENT + description]
+        self.emit(0, lines[0], decl.origin)
+        # A comment after the `)` of parameters written on several lines ends the first line.
+        after = _param_end(decl.params[-1]) if decl.params else _start(decl.origin)
+        rpar = self._closer(self.parens, after)
+        if rpar is not None:
+            self.lines[-1] += self.trailing(rpar[0])
+        self.lines.extend(lines[1:])
+
+    def primitive(self, prim: ir.Primitive, next_line: int) -> None:
+        clauses = _primitive_clauses(prim)
+        close = self.params_close(prim.params)
+        if close is not None:
+            self.param_listing(f"primitive {prim.name}(", prim.origin, prim.params, close, ") {")
+        else:
+            one_line = _one_line(prim)
+            if one_line is not None:
+                self.emit(0, one_line, prim.origin)
+                return
+            self.emit(0, f"primitive {prim.name}({format_params(prim.params)}) {{", prim.origin)
         if prim.description is not None:
             self.emit(1, format_literal(prim.description))
         for text, origin in clauses:
             self.emit(1, text, origin)
-        self.flush_before(next_line, 1, min_col=1)
-        self.lines.append("}")
+        # A primitive holds no other `}`: its own is the first after its name and clauses.
+        ends = [p for p in (_start(prim.origin), *(_end(o) for _, o in clauses)) if p is not None]
+        self.end_definition(max(ends) if ends else None, next_line)
 
     def skill(self, skill: ir.Skill, next_line: int) -> None:
         keyword = "task" if skill.is_task else "skill"
-        params = f"({format_params(skill.params)})" if skill.params or not skill.is_task else ""
-        self.emit(0, f"{keyword} {skill.name}{params} {{", skill.origin)
+        close = self.params_close(skill.params)
+        if close is not None:
+            self.param_listing(f"{keyword} {skill.name}(", skill.origin, skill.params, close, ") {")
+        else:
+            params = f"({format_params(skill.params)})" if skill.params or not skill.is_task else ""
+            self.emit(0, f"{keyword} {skill.name}{params} {{", skill.origin)
         if skill.description is not None:
             self.emit(1, format_literal(skill.description))
         self.body(skill.body, 1)
-        self.flush_before(next_line, 1, min_col=1)
-        self.lines.append("}")
+        self.end_definition(_body_end(skill.body, skill.origin), next_line)
+
+    def end_definition(self, last: Position | None, next_line: int) -> None:
+        """The `}` of a skill or primitive whose last statement or clause ends at ``last``.
+
+        Comments before that `}` stay inside, one after it on its line stays
+        after it.  Without the source's braces, comments up to the next
+        declaration stay inside unless they start in the first column.
+        """
+        brace = self._closer(self.braces, last)
+        if brace is None:
+            self.flush_before(next_line, 1, min_col=1)
+            self.lines.append("}")
+            return
+        self.flush_before(brace[0], 1)
+        self.lines.append("}" + self.trailing(brace[0]))
 
     # ---- statements
     def body(self, body: ir.Body, depth: int) -> None:
@@ -242,6 +402,7 @@ class _Printer:
         o = stmt.origin
         if o.kind == "source" and o.end_line:
             self.flush_before(o.end_line, depth + 1)
+            text += self.trailing(o.end_line)
         self.lines.append(INDENT * depth + text)
 
     def stmt(self, stmt: ir.Stmt, depth: int) -> None:
@@ -261,7 +422,8 @@ class _Printer:
             self.emit(depth, f"while {format_cond(stmt.cond)} {{", stmt.origin)
             self.body(stmt.body, depth + 1)
             if stmt.orelse is not None:
-                self.lines.append(INDENT * depth + "} else {")
+                brace_line = self.end_branch(stmt.body, stmt.origin, depth)
+                self.lines.append(INDENT * depth + "} else {" + self.trailing(brace_line))
                 self.body(stmt.orelse, depth + 1)
             self.close(stmt, depth)
         elif isinstance(stmt, ir.Until):
@@ -294,11 +456,16 @@ class _Printer:
             orelse = current.orelse
             if orelse is None:
                 break
+            # Comments before the branch's `}` stay in it; one on the line of that
+            # `}` (or of the `else if`) ends the `} else … {` line.
+            brace_line = self.end_branch(current.then, current.origin, depth)
             if len(orelse) == 1 and isinstance(orelse[0], ir.If):
                 current = orelse[0]
-                self.lines.append(INDENT * depth + f"}} else if {format_cond(current.cond)} {{")
+                text = f"}} else if {format_cond(current.cond)} {{"
+                text += self.trailing(brace_line) or self.trailing(_line(current.origin))
+                self.lines.append(INDENT * depth + text)
                 continue
-            self.lines.append(INDENT * depth + "} else {")
+            self.lines.append(INDENT * depth + "} else {" + self.trailing(brace_line))
             self.body(orelse, depth + 1)
             break
         self.close(stmt, depth)
@@ -376,6 +543,34 @@ def _wrap(names: tuple[str, ...], width: int) -> list[str]:
 
 def _line(origin: ir.Origin) -> int:
     return origin.line if origin.kind == "source" else 0
+
+
+def _start(origin: ir.Origin) -> Position | None:
+    return (origin.line, origin.col) if origin.kind == "source" and origin.line else None
+
+
+def _end(origin: ir.Origin) -> Position | None:
+    return (
+        (origin.end_line, origin.end_col) if origin.kind == "source" and origin.end_line else None
+    )
+
+
+def _body_end(body: ir.Body, owner: ir.Origin) -> Position | None:
+    """Where a body's last statement ends; where its owner starts when it is empty."""
+    return _end(body[-1].origin) if body else _start(owner)
+
+
+def _param_end(param: ir.Param) -> Position | None:
+    ends = [
+        e
+        for e in (
+            _end(param.origin),
+            _end(param.type.origin),
+            _end(param.default.origin) if param.default is not None else None,
+        )
+        if e is not None
+    ]
+    return max(ends) if ends else None
 
 
 _GROUP = {

@@ -20,7 +20,7 @@ from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from .. import ir
-from ..backends.skill_source import Comment
+from ..backends.skill_source import Comment, Comments
 from ..diagnostics import (
     E_ENCODING,
     E_MISPLACED_DESCRIPTION,
@@ -39,6 +39,18 @@ MAX_NESTING = 200
 _seen_comments: list[Token] = []
 """Comments the lexer passed over during the latest parse (the formatter puts them back)."""
 
+_seen_closers: dict[str, list[tuple[int, int]]] = {"RPAR": [], "RBRACE": []}
+"""Where each `)` and `}` of the latest :func:`parse_with_comments` starts (the IR keeps neither)."""
+
+_collect_closers = False
+"""Set while :func:`parse_with_comments` parses: only the formatter needs the closers."""
+
+
+def _seen_closer(token: Token) -> Token:
+    if _collect_closers:
+        _seen_closers[token.type].append((token.line or 0, token.column or 0))
+    return token
+
 
 @functools.cache
 def _parser_and_transformer() -> tuple[Lark, _ToIR]:
@@ -50,7 +62,11 @@ def _parser_and_transformer() -> tuple[Lark, _ToIR]:
         lexer="contextual",
         transformer=transformer,
         cache=False,
-        lexer_callbacks={"COMMENT": _seen_comments.append},
+        lexer_callbacks={
+            "COMMENT": _seen_comments.append,
+            "RPAR": _seen_closer,
+            "RBRACE": _seen_closer,
+        },
     )
     return lark, transformer
 
@@ -62,12 +78,33 @@ def parser() -> Lark:
 
 def parse_with_comments(
     text: str, path: str, sink: DiagnosticSink
-) -> tuple[ir.Module | None, list[Comment]]:
-    """Parse a file and also return its comments, for the formatter."""
+) -> tuple[ir.Module | None, Comments]:
+    """Parse a file and also return its comments, for the formatter.
+
+    The comments come with what the formatter needs to put them back where
+    they were and the IR does not keep: where each `)` and `}` is, and where
+    each enum member is.
+    """
+    global _collect_closers
     _seen_comments.clear()
-    module = parse_module(text, path, sink)
-    comments = [Comment(t.line or 0, t.column or 0, str(t).rstrip()) for t in _seen_comments]
+    for seen in _seen_closers.values():
+        seen.clear()
+    _collect_closers = True
+    try:
+        module = parse_module(text, path, sink)
+    finally:
+        _collect_closers = False
+    transformer = _parser_and_transformer()[1]
+    comments = Comments(
+        (Comment(t.line or 0, t.column or 0, str(t).rstrip()) for t in _seen_comments),
+        parens=_seen_closers["RPAR"],
+        braces=_seen_closers["RBRACE"],
+        enum_members=transformer.member_positions,
+    )
     _seen_comments.clear()
+    for seen in _seen_closers.values():
+        seen.clear()
+    transformer.member_positions = {}
     return module, comments
 
 
@@ -209,38 +246,55 @@ def _report_syntax(err: UnexpectedInput, text: str, path: str, sink: DiagnosticS
     sink.add(E_SYNTAX, message, origin, hint=_syntax_hint(err, text))
 
 
+_NESTING_TOKEN = re.compile(r'"(?:[^"\\\n]|\\.)*"?|#[^\n]*|[A-Za-z_][A-Za-z0-9_]*|[(){};\n]')
+"""What the nesting scan looks at: strings and comments (skipped), words, brackets, newlines."""
+
+_BEFORE_NOT = frozenset(
+    {"check", "if", "while", "until", "requires", "when", "not", "and", "or", "("}
+)
+"""Tokens after which `not` is the operator (elsewhere it may be an ordinary name)."""
+
+
 def _nesting_error(text: str, path: str) -> ir.Origin | None:
-    """The position where brace/parenthesis nesting first passes the limit (strings and comments skipped)."""
+    """The position where nesting first passes the limit (strings and comments skipped).
+
+    Braces and parentheses nest, and so does `not`: each `not` is one more
+    Inverter until its operand ends (a call's `)`, a parenthesised condition's
+    `)`, `true` or `false`), so a chain of them counts level by level.
+    """
     depth = 0
-    line, col = 1, 0
-    in_string = in_comment = escaped = False
-    for ch in text:
-        col += 1
-        if ch == "\n":
-            line, col = line + 1, 0
-            in_comment = False
-            in_string = False
+    nots: list[int] = []  # for each `not` whose operand is still open, the bracket depth it is at
+    line, line_start = 1, 0
+    previous = ""
+    for m in _NESTING_TOKEN.finditer(text):
+        token = m.group()
+        first = token[0]
+        if first == "\n":
+            line, line_start = line + 1, m.end()
             continue
-        if in_comment:
+        if first in '#"':
             continue
-        if in_string:
-            if escaped:
-                escaped = False
-            elif ch == "\\":
-                escaped = True
-            elif ch == '"':
-                in_string = False
-            continue
-        if ch == "#":
-            in_comment = True
-        elif ch == '"':
-            in_string = True
-        elif ch in "({":
+        if first in "({":
             depth += 1
-            if depth > MAX_NESTING:
-                return ir.Origin(path, line, col, line, col + 1)
-        elif ch in ")}":
+            if first == "{":
+                nots.clear()  # conditions hold no braces: an open `not` is a syntax error
+        elif first in ")}":
             depth -= 1
+            while nots and nots[-1] >= depth:
+                nots.pop()
+            if first == "}":
+                nots.clear()
+        elif first == ";":
+            nots.clear()
+        elif token == "not" and previous in _BEFORE_NOT:
+            nots.append(depth)
+        elif token in ("true", "false"):
+            while nots and nots[-1] >= depth:
+                nots.pop()
+        previous = token
+        if (first in "({" or token == "not") and depth + len(nots) > MAX_NESTING:
+            col = m.start() - line_start + 1
+            return ir.Origin(path, line, col, line, col + len(token))
     return None
 
 
@@ -274,11 +328,14 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
         super().__init__(visit_tokens=False)
         self.path = "<input>"
         self.sink = DiagnosticSink()
+        self.member_positions: dict[tuple[int, int], tuple[tuple[int, int], ...]] = {}
+        """Where each enum's members are, by the position of the enum's name (for the formatter)."""
 
     def reset(self, path: str, sink: DiagnosticSink) -> None:
         """Aim the transformer at the next file and its diagnostics."""
         self.path = path
         self.sink = sink
+        self.member_positions = {}
 
     # ---- positions
     def _t(self, tok: Token) -> ir.Origin:
@@ -312,6 +369,9 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
 
     def enum_decl(self, c: list[Any]) -> ir.EnumDecl:
         members = tuple(str(t) for t in c[1]) if c[1] is not None else ()
+        self.member_positions[(c[0].line or 0, c[0].column or 0)] = tuple(
+            (t.line or 0, t.column or 0) for t in c[1] or ()
+        )
         return ir.EnumDecl(str(c[0]), members, origin=self._t(c[0]))
 
     def enum_members(self, c: list[Token]) -> list[Token]:
