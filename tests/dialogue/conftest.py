@@ -32,6 +32,13 @@ that's it"""
 SessionFactory = Callable[..., TeachingSession]
 
 
+@pytest.fixture(autouse=True)
+def _fresh_skillc_home(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch) -> None:
+    """An empty $SKILLC_HOME: `skillc teach` uses the NLU model and synonym calibration
+    shipped with skillc, never whatever `skillc nlu train` left in ~/.skillc."""
+    monkeypatch.setenv("SKILLC_HOME", str(tmp_path_factory.mktemp("skillc-home")))
+
+
 @pytest.fixture
 def make_session(tmp_path: Path) -> SessionFactory:
     """A session on the fake parser in the scripted world (or another one)."""

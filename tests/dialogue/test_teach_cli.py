@@ -21,10 +21,7 @@ def test_teach_is_registered() -> None:
     assert "--live" in result.output
 
 
-def test_without_a_trained_model_it_fails_loudly(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    monkeypatch.setenv("SKILLC_HOME", str(tmp_path / "home"))
+def test_without_a_model_it_fails_loudly(tmp_path: Path) -> None:
     script = tmp_path / "d.txt"
     script.write_text("assemble the FFC\n")
     result = CliRunner().invoke(
@@ -37,6 +34,8 @@ def test_without_a_trained_model_it_fails_loudly(
             "scripted",
             "--library",
             str(tmp_path / "lib"),
+            "--model",
+            str(tmp_path / "no-model"),
         ],
     )
     assert result.exit_code == 1

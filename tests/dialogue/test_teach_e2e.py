@@ -1,7 +1,8 @@
 """End to end with the real NLU: `skillc teach --script` on the example dialogues in the cell.
 
-Skipped, with the reason, when torch/transformers are missing or no NLU
-model has been trained (`skillc nlu train` writes ~/.skillc/nlu-model).
+They use the NLU model and synonym calibration shipped with skillc (the
+fixture in conftest.py empties $SKILLC_HOME); skipped, with the reason, when
+the nlu extra (torch, transformers) is missing.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ def _require_model() -> None:
     try:
         load_parser()
     except NluError as exc:
-        pytest.skip(f"no trained NLU model: {exc}")
+        pytest.fail(f"the shipped NLU model does not load: {exc}")
 
 
 def _teach(script: Path, library: Path, seed: int, *extra: str) -> tuple[int, str]:

@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 from skillc.compiler.cli import cli
+from skillc.compiler.frontends.nlu.language import get_language
 
 from .conftest import needs_torch
 
@@ -42,7 +43,9 @@ print(json.dumps({'layers': model.config.num_hidden_layers, 'hidden': model.conf
     assert run.returncode == 0, run.stderr
     out = json.loads(run.stdout.strip().splitlines()[-1])
     assert (out["layers"], out["hidden"]) == (6, 384)
-    assert (out["layer"], out["threshold"]) == (1, 0.465)  # NL2BT's, before calibration
+    # a fresh $SKILLC_HOME: the calibration shipped with skillc (not NL2BT's layer 1, 0.465)
+    shipped = json.loads(get_language("en").shipped_synonyms.read_text())
+    assert (out["layer"], out["threshold"]) == (shipped["layer"], shipped["threshold"])
     assert out["scores"]["pick"] > out["scores"]["push"]
 
 

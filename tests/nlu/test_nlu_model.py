@@ -73,12 +73,34 @@ def test_missing_model(tmp_path: Path) -> None:
 
 
 def test_default_location(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Without a trained model and without a shipped one, `parse` says how to train one."""
     from skillc.compiler.frontends.nlu import default_model_dir
+    from skillc.compiler.frontends.nlu.language import Language
 
     monkeypatch.setenv("SKILLC_HOME", str(tmp_path))
+    monkeypatch.setattr(Language, "shipped_model", property(lambda _self: tmp_path / "none"))
     assert default_model_dir() == tmp_path / "nlu-model"
     result = CliRunner().invoke(cli, ["nlu", "parse", "hello"])
     assert result.exit_code == 1 and "skillc nlu train" in result.output
+
+
+def test_lookup_order(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, tiny_model: Path) -> None:
+    """--model, else $SKILLC_HOME/nlu-model when it holds a model, else the shipped model."""
+    import shutil
+
+    from skillc.compiler.frontends.nlu.paths import find_model_dir, shipped_model_dir
+
+    monkeypatch.setenv("SKILLC_HOME", str(tmp_path))
+    shipped = shipped_model_dir("en")
+    assert find_model_dir() == shipped
+    (tmp_path / "nlu-model").mkdir()  # an empty directory is no model
+    assert find_model_dir() == shipped
+    shutil.copytree(tiny_model, tmp_path / "nlu-model", dirs_exist_ok=True)
+    assert find_model_dir() == tmp_path / "nlu-model"
+    assert find_model_dir(tmp_path / "x") == tmp_path / "x"
+    result = CliRunner().invoke(cli, ["nlu", "eval", "--split", "dev", "--no-robustness"])
+    assert result.exit_code == 0, result.output
+    assert result.output.startswith(f"model: {tmp_path / 'nlu-model'} (the model trained with")
 
 
 def test_cli_parse(tiny_model: Path) -> None:
@@ -109,10 +131,11 @@ def test_cli_train_tiny(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None
     monkeypatch.setattr(jb.JointBert, "from_encoder",
                         classmethod(lambda cls, _d, n_i, n_s: cls(tiny_config(), n_i, n_s)))
     out = tmp_path / "m"
-    result = CliRunner().invoke(cli, ["nlu", "train", "--data", str(data), "--out", str(out),
+    result = CliRunner().invoke(cli, ["nlu", "train", "--full", "--data", str(data), "--out", str(out),
                                       "--epochs", "1", "--max-steps", "2", "--quiet"])
     assert result.exit_code == 0, result.output
     assert "intent accuracy" in result.output and (out / "model.safetensors").is_file()
+    assert json.loads((out / "nlu.json").read_text())["kind"] == "full"
 
 
 def test_without_torch_the_cli_explains() -> None:

@@ -9,7 +9,9 @@ A script holds one utterance a line; ``#`` starts a comment.  Every reply is
 printed; the library is saved in DIR after every change.  Exit status: 0
 when the last task taught or called succeeded (and the world goal it
 corresponds to holds); 1 otherwise (no task, a failed task, teaching left
-unfinished, no trained NLU model, a broken library); 2 on usage errors.
+unfinished, an NLU model that cannot be loaded, a broken library); 2 on usage
+errors.  The NLU model is ``--model DIR``, else the one `skillc nlu train` saved
+in ``$SKILLC_HOME/nlu-model``, else the one shipped with skillc.
 """
 
 from __future__ import annotations
@@ -77,14 +79,16 @@ def _fail(message: str) -> None:
     "--threshold",
     type=float,
     default=None,
-    help="Synonym score threshold (default: the calibrated one, else NL2BT's 0.465).",
+    help="Synonym score threshold (default: the calibrated one, from "
+    "$SKILLC_HOME/nlu-synonyms.json, else the calibration shipped with skillc).",
 )
 @click.option(
     "--model",
     "model_dir",
     type=click.Path(file_okay=False, path_type=Path),
     default=None,
-    help="The trained NLU model (default: ~/.skillc/nlu-model).",
+    help="The trained NLU model (default: $SKILLC_HOME/nlu-model, i.e. ~/.skillc/nlu-model, "
+    "when `skillc nlu train` saved one there, else the model shipped with skillc).",
 )
 @click.option(
     "--live",
@@ -136,7 +140,8 @@ def teach_command(
     step by step ("assemble the SIM card" … "that's it"), may nest, and are
     generalised over the objects and places named when teaching them.  The
     library is saved as `.skill` source and BehaviorTree.CPP XML after every
-    change.  Needs a trained NLU model (`skillc nlu train`).
+    change.  Uses the NLU model of `skillc nlu train` when there is one, else
+    the model shipped with skillc (see --model).
     """
     from skillc.runtime.worlds import WorldError
 
@@ -202,20 +207,37 @@ def teach_command(
     sys.exit(code)
 
 
-@functools.lru_cache(maxsize=2)
 def _parser(model_dir: Path | None) -> Any:
-    """The trained NLU parser (loaded once per process and model directory)."""
+    """The NLU parser of `model_dir`, else the user's trained model, else the shipped one
+    (loaded once per process and resolved model directory)."""
+    from ..nlu import require_extra
+    from ..nlu.paths import find_model_dir
+
+    require_extra()
+    return _load_parser(find_model_dir(model_dir).resolve(), model_dir)
+
+
+@functools.lru_cache(maxsize=2)
+def _load_parser(_resolved: Path, model_dir: Path | None) -> Any:
     from ..nlu import load_parser
 
     return load_parser(model_dir)
 
 
-@functools.lru_cache(maxsize=2)
 def _synonyms(threshold: float | None) -> Any:
-    """The synonym module (loaded once per process and threshold)."""
+    """The synonym module (loaded once per process, calibration file and threshold)."""
+    from ..nlu import require_extra
+    from ..nlu.paths import find_synonyms_path
+
+    require_extra()
+    return _load_synonyms(find_synonyms_path(), threshold)
+
+
+@functools.lru_cache(maxsize=2)
+def _load_synonyms(calibration: Path | None, threshold: float | None) -> Any:
     from ..nlu import load_synonym_model
 
-    return load_synonym_model(threshold=threshold)
+    return load_synonym_model(threshold=threshold, calibration=calibration)
 
 
 def _say(view: Any, who: str, text: str) -> None:

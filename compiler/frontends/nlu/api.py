@@ -3,7 +3,7 @@
 Everything here imports without torch; the heavy parts load on first use.
 
 >>> from skillc.compiler.frontends.nlu import load_parser          # doctest: +SKIP
->>> parser = load_parser()                       # the model `skillc nlu train` saved
+>>> parser = load_parser()          # ~/.skillc/nlu-model if trained, else the shipped model
 >>> parser.parse("transfer the FFC to the platform")
 Parse(text='transfer the FFC to the platform', intent='instruction',
       slots={'skill': 'transfer', 'object': 'FFC', 'destination': 'platform'}, ...)
@@ -103,16 +103,21 @@ class SynonymModel(Protocol):
         ...
 
 
-def load_parser(model_dir: Path | None = None, *, device: str = "cpu") -> Parser:
-    """Load the parser saved in `model_dir` (default: :func:`default_model_dir`).
+def load_parser(
+    model_dir: Path | None = None, *, device: str = "cpu", language: str = "en"
+) -> Parser:
+    """Load the parser saved in `model_dir`.
 
-    Raises :class:`NluUnavailable` without torch/transformers and
-    :class:`NluError` when there is no trained model ("run `skillc nlu train` first").
+    Without `model_dir`: ``$SKILLC_HOME/nlu-model`` (:func:`default_model_dir`, what
+    `skillc nlu train` saves) when it holds a model, else the model shipped with
+    skillc for `language` (:func:`find_model_dir`).  Raises :class:`NluUnavailable`
+    without torch/transformers and :class:`NluError` when there is no model
+    ("run `skillc nlu train` first") or it cannot be loaded.
     """
     require_extra()
     from .inference import JointBertParser
 
-    return JointBertParser.load(model_dir, device=device)
+    return JointBertParser.load(model_dir, device=device, language=language)
 
 
 def load_synonym_model(
@@ -125,7 +130,8 @@ def load_synonym_model(
     """Load the synonym module on the language's PRETRAINED encoder (not the fine-tuned one).
 
     `layer`/`threshold` default to the calibration file (`calibration`, else
-    :func:`default_synonyms_path` when it exists), else to NL2BT's layer 1 and 0.465.
+    :func:`default_synonyms_path` when it exists, else the calibration shipped with
+    skillc for `language`), else to NL2BT's layer 1 and 0.465.
     """
     require_extra()
     from .synonyms import BertSynonymModel

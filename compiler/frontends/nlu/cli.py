@@ -17,7 +17,8 @@ from typing import Any, TypeVar
 import click
 
 from .api import INTENTS, NluError, NluUnavailable, require_extra
-from .paths import default_model_dir, default_synonyms_path
+from .lora import ADAPTER_DEFAULTS, FULL_DEFAULTS, LoraSpec
+from .paths import default_model_dir, default_synonyms_path, describe_model_dir
 
 EXIT_FAILED = 1
 F = TypeVar("F", bound=Callable[..., Any])
@@ -49,9 +50,11 @@ def needs_torch(func: F) -> F:
 def nlu() -> None:
     """Natural-language understanding for teaching by dialogue (NL2BT stage I).
 
-    A JointBERT (intent + BIO slots) fine-tuned from all-MiniLM-L6-v2 on
+    A JointBERT (intent + BIO slots) trained from all-MiniLM-L6-v2 on
     generated 3C-assembly utterances, and the synonymous-skill module.
-    Models live in $SKILLC_HOME/nlu-model (default ~/.skillc/nlu-model).
+    A trained model (LoRA adapters, 0.7 MB) ships with skillc; `skillc nlu
+    train` saves your own in $SKILLC_HOME/nlu-model (default
+    ~/.skillc/nlu-model), which is then used instead.
 
     \b
     Examples:
@@ -88,29 +91,56 @@ def data(seed: int, size: int, language: str, output: Path) -> None:
         click.echo(f"{output / (name + '.jsonl')}: {len(split)} utterances ({detail})")
 
 
+MODEL_HELP = ("Model directory (default: $SKILLC_HOME/nlu-model when `skillc nlu train` "
+              "saved one there, else the model shipped with skillc).")
+
+
 @nlu.command()
 @click.option("--data", "data_dir", type=DIR, help="Splits written by `skillc nlu data` (default: generate).")
-@click.option("--epochs", default=2, show_default=True)
+@click.option("--adapter/--full", "adapter", default=True, show_default=True,
+              help="LoRA adapters on the frozen pretrained encoder (a 0.7 MB model at rank 8, the form "
+                   "shipped with skillc) or a full fine-tune of the encoder (~88 MB).")
+@click.option("--epochs", type=click.IntRange(min=1), default=None,
+              help=f"Passes over the training set (default: {ADAPTER_DEFAULTS['epochs']} adapter, "
+                   f"{FULL_DEFAULTS['epochs']} full).")
 @click.option("--out", "out", type=DIR, help="Model directory (default: $SKILLC_HOME/nlu-model).")
 @click.option("--seed", default=0, show_default=True, help="Seed of the data (when generated) and of training.")
 @click.option("--batch-size", default=32, show_default=True)
-@click.option("--lr", default=1.5e-4, show_default=True, help="Encoder learning rate.")
+@click.option("--lr", type=float, default=None,
+              help=f"Learning rate of the adapters and LayerNorms (default {ADAPTER_DEFAULTS['lr']}), "
+                   f"or of the whole encoder with --full (default {FULL_DEFAULTS['lr']}).")
+@click.option("--rank", type=click.IntRange(min=1), default=LoraSpec.r, show_default=True,
+              help="LoRA rank (with --adapter).")
+@click.option("--threads", type=click.IntRange(min=1), default=None,
+              help="Torch threads (default: one per idle core).  Results are reproducible "
+                   "for one seed and thread count.")
 @click.option("--max-steps", type=int, default=None, help="Stop after this many steps.")
 @click.option("--language", default="en", show_default=True)
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @needs_torch
 def train(
     data_dir: Path | None,
-    epochs: int,
+    adapter: bool,
+    epochs: int | None,
     out: Path | None,
     seed: int,
     batch_size: int,
-    lr: float,
+    lr: float | None,
+    rank: int,
+    threads: int | None,
     max_steps: int | None,
     language: str,
     quiet: bool,
 ) -> None:
-    """Fine-tune JointBERT on the CPU and save it (weights, config, label maps, tokenizer)."""
+    """Train JointBERT on the CPU and save it (deterministic for a seed).
+
+    By default LoRA adapters on the frozen all-MiniLM-L6-v2 encoder plus the
+    intent/slot heads and LayerNorms, saved as a small fp16 adapter with its
+    label maps (the shipped model was made this way: docs/nlu.md); --full
+    fine-tunes every encoder weight and saves all of them and the tokenizer.
+    The model is saved in $SKILLC_HOME/nlu-model unless --out is given, and is
+    then what `parse`, `eval` and `skillc teach` use.
+    """
     from .data import load_or_generate
     from .training import TrainConfig
     from .training import train as run_training
@@ -120,12 +150,19 @@ def train(
     except (OSError, ValueError) as err:
         _fail(str(err))
     target = out or default_model_dir()
-    info = {"source": str(data_dir) if data_dir else "generated", "seed": seed,
+    info = {"source": "files" if data_dir else "generated", "seed": seed,
             "sizes": {n: len(dataset.split(n)) for n in ("train", "dev", "test")}}
-    config = TrainConfig(epochs=epochs, batch_size=batch_size, lr=lr, seed=seed, max_steps=max_steps)
+    defaults = ADAPTER_DEFAULTS if adapter else FULL_DEFAULTS
+    config = TrainConfig(
+        epochs=epochs or int(defaults["epochs"]), batch_size=batch_size,
+        lr=lr if lr is not None else float(defaults["lr"]), head_lr=float(defaults["head_lr"]),
+        seed=seed, max_steps=max_steps, threads=threads,
+        adapter=LoraSpec(r=rank, alpha=2 * rank) if adapter else None,
+    )
     result = run_training(dataset, target, config, language=language, progress=not quiet,
                           data_info=info)
-    click.echo(f"saved {target} ({result.seconds:.0f} s of training)")
+    click.echo(f"saved {target} ({'LoRA adapter' if adapter else 'full model'}, "
+               f"{result.seconds:.0f} s of training)")
     if result.test is not None:
         _print_report("test", result.test)
 
@@ -138,7 +175,7 @@ def _print_report(name: str, report: Any) -> None:
 
 
 @nlu.command("eval")
-@click.option("--model", "model_dir", type=DIR, help="Model directory (default: the trained one).")
+@click.option("--model", "model_dir", type=DIR, help=MODEL_HELP)
 @click.option("--data", "data_dir", type=DIR, help="Splits to read (default: regenerate from the model's data seed).")
 @click.option("--split", default="test", show_default=True, type=click.Choice(["train", "dev", "test"]))
 @click.option("--robustness/--no-robustness", default=True, show_default=True,
@@ -149,7 +186,10 @@ def _print_report(name: str, report: Any) -> None:
 def eval_command(
     model_dir: Path | None, data_dir: Path | None, split: str, robustness: bool, errors: int, as_json: bool
 ) -> None:
-    """Intent accuracy, slot span F1 (exact match) and sentence accuracy on a split."""
+    """Intent accuracy, slot span F1 (exact match) and sentence accuracy on a split.
+
+    Prints which model directory it evaluated first (see --model for the lookup).
+    """
     from .data import load_or_generate
     from .inference import JointBertParser
     from .language import get_language
@@ -164,7 +204,9 @@ def eval_command(
         _fail(str(err))
     examples = dataset.split(split)
     report = evaluate(examples, parser.parse_many([e.text for e in examples]), keep_errors=errors)
-    result: dict[str, Any] = {split: report.as_json()}
+    where = parser.directory or Path(".")
+    result: dict[str, Any] = {"model": str(where), "kind": parser.meta.get("kind", "full"),
+                              split: report.as_json()}
     extra = None
     if robustness:
         path = get_language(language).robustness_set
@@ -178,6 +220,8 @@ def eval_command(
     if as_json:
         click.echo(json.dumps(result, indent=2))
         return
+    click.echo(f"model: {where} ({describe_model_dir(where, language)}, "
+               f"{result['kind']})")
     _print_report(split, report)
     by_label = report.as_json()["slot_f1_by_label"]
     click.echo("slot F1 by label: " + ", ".join(f"{k} {v:.4f}" for k, v in by_label.items()))
@@ -200,10 +244,17 @@ def _read_robustness(path: Path) -> list[dict[str, Any]]:
 
 @nlu.command()
 @click.argument("texts", nargs=-1, required=True)
-@click.option("--model", "model_dir", type=DIR, help="Model directory (default: the trained one).")
+@click.option("--model", "model_dir", type=DIR, help=MODEL_HELP)
 @needs_torch
 def parse(texts: tuple[str, ...], model_dir: Path | None) -> None:
-    """Print {"text", "intent", "slots"} as one JSON object per line for each TEXT."""
+    """Print {"text", "intent", "slots"} as one JSON object per line for each TEXT.
+
+    \b
+    The model: --model DIR when given; else $SKILLC_HOME/nlu-model
+    (~/.skillc/nlu-model) when `skillc nlu train` saved one there; else the
+    model shipped with skillc (LoRA adapters on all-MiniLM-L6-v2,
+    compiler/frontends/nlu/lang/en/model/).
+    """
     from .api import load_parser
 
     parser = load_parser(model_dir)
@@ -220,7 +271,11 @@ def parse(texts: tuple[str, ...], model_dir: Path | None) -> None:
 @click.option("--threshold", type=float, default=None, help="Cosine threshold (default: calibrated, else 0.465).")
 @needs_torch
 def synonym(text: str, span: str, candidates: tuple[str, ...], layer: int | None, threshold: float | None) -> None:
-    """Score library skills as synonyms of the skill SPAN in TEXT (pretrained encoder)."""
+    """Score library skills as synonyms of the skill SPAN in TEXT (pretrained encoder).
+
+    The calibrated layer and threshold come from $SKILLC_HOME/nlu-synonyms.json
+    (`skillc nlu calibrate-synonyms`), else from the calibration shipped with skillc.
+    """
     from .api import load_synonym_model
 
     try:

@@ -11,13 +11,15 @@ import torch
 from . import model as jb
 from .api import NluError, Parse, SlotSpan, slots_from_spans
 from .encoding import MAX_LENGTH, decode_spans, tokenize, words_of
-from .paths import default_model_dir
+from .paths import default_model_dir, find_model_dir, shipped_model_dir
 
 
 class JointBertParser:
-    """A fine-tuned JointBERT with its tokenizer and label maps."""
+    """A trained JointBERT with its tokenizer and label maps (`directory`: where it was loaded from)."""
 
-    def __init__(self, model: jb.JointBert, tokenizer: Any, meta: dict[str, Any], device: str = "cpu"):
+    def __init__(self, model: jb.JointBert, tokenizer: Any, meta: dict[str, Any], device: str = "cpu",
+                 directory: Path | None = None):
+        self.directory = directory
         self.model = model.to(device)
         self.tokenizer = tokenizer
         self.meta = meta
@@ -27,17 +29,23 @@ class JointBertParser:
         self.max_length = int(meta.get("max_length", MAX_LENGTH))
 
     @classmethod
-    def load(cls, model_dir: Path | None = None, *, device: str = "cpu") -> JointBertParser:
-        """Load a model directory written by `skillc nlu train`."""
-        directory = model_dir or default_model_dir()
+    def load(cls, model_dir: Path | None = None, *, device: str = "cpu",
+             language: str = "en") -> JointBertParser:
+        """Load a model directory written by `skillc nlu train`.
+
+        Without `model_dir`: ``$SKILLC_HOME/nlu-model`` when it holds a model, else the
+        model shipped with skillc for `language` (:func:`~.paths.find_model_dir`).
+        """
+        directory = find_model_dir(model_dir, language)
         if not (directory / jb.NLU_CONFIG).is_file():
-            where = "" if model_dir else " (the default location)"
+            where = (f" (the default location; no model is shipped in {shipped_model_dir(language)})"
+                     if model_dir is None and directory == default_model_dir() else "")
             raise NluError(f"no trained NLU model in {directory}{where}: run `skillc nlu train` first")
         try:
             model, tokenizer, meta = jb.load(directory)
         except (OSError, ValueError, KeyError, RuntimeError) as err:
             raise NluError(f"cannot load the NLU model in {directory}: {err}") from err
-        return cls(model, tokenizer, meta, device)
+        return cls(model, tokenizer, meta, device, directory)
 
     def parse(self, text: str) -> Parse:
         """Intent and slots of one utterance."""

@@ -39,7 +39,10 @@ class Language:
         humanize: turns a library skill name (``OpenPump``) into words (``open pump``).
         canonical_skill: maps a parsed skill phrase (and its other slots) to a
             library skill of the assembly cell, or None.
-        data_dir: where ``pairs.tsv`` and ``robustness.jsonl`` live.
+        data_dir: where ``pairs.tsv`` and ``robustness.jsonl`` live, and the
+            ``model/`` directory of the trained model shipped with skillc (if any).
+        encoder_name: how model metadata names the pretrained encoder (never a path:
+            the directory is resolved with `encoder_dir` when a model loads).
     """
 
     code: str
@@ -55,6 +58,7 @@ class Language:
     humanize: Callable[[str], str] = str
     canonical_skill: Callable[[str, Mapping[str, str]], str | None] = lambda _s, _o: None
     data_dir: Path = Path()
+    encoder_name: str = "pretrained encoder"
 
     @property
     def synonym_pairs(self) -> Path:
@@ -65,6 +69,17 @@ class Language:
     def robustness_set(self) -> Path:
         """Hand-written utterances the generator does not produce, with their labels."""
         return self.data_dir / "robustness.jsonl"
+
+    @property
+    def shipped_model(self) -> Path:
+        """The trained model that ships with skillc (LoRA adapters on `encoder_dir`),
+        used when the user has trained none; the directory may not exist."""
+        return self.data_dir / "model"
+
+    @property
+    def shipped_synonyms(self) -> Path:
+        """The synonym calibration (layer, threshold) shipped next to the model."""
+        return self.shipped_model / "nlu-synonyms.json"
 
 
 def get_language(code: str = "en") -> Language:

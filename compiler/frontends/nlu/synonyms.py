@@ -23,7 +23,7 @@ from typing import Any
 import torch
 
 from .language import Language, get_language
-from .paths import default_synonyms_path
+from .paths import default_synonyms_path, find_synonyms_path
 
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 
@@ -81,7 +81,11 @@ class BertSynonymModel:
         calibration: Path | None = None,
         language: str = "en",
     ) -> BertSynonymModel:
-        """The language's pretrained encoder with the calibrated (or NL2BT's) layer and threshold."""
+        """The language's pretrained encoder with the calibrated (or NL2BT's) layer and threshold.
+
+        The calibration is `calibration`, else ``$SKILLC_HOME/nlu-synonyms.json``, else the
+        one shipped with skillc for the language (:func:`~.paths.find_synonyms_path`).
+        """
         from transformers import AutoTokenizer, BertModel
         from transformers.utils import logging as hf_logging
 
@@ -93,7 +97,7 @@ class BertSynonymModel:
         encoder = BertModel.from_pretrained(
             str(directory), local_files_only=True, add_pooling_layer=False
         )
-        saved = read_calibration(calibration)
+        saved = read_calibration(calibration, language)
         return cls(
             encoder,
             tokenizer,
@@ -328,13 +332,16 @@ def calibrate(model: BertSynonymModel, pairs: Sequence[Pair]) -> Calibration:
     return cal
 
 
-def read_calibration(path: Path | None = None) -> dict[str, Any]:
-    """The saved layer and threshold (``{}`` when there is none)."""
-    target = path or default_synonyms_path()
-    if not target.is_file():
-        if path is not None:
-            raise FileNotFoundError(f"no synonym calibration at {path}")
+def read_calibration(path: Path | None = None, language: str = "en") -> dict[str, Any]:
+    """The saved layer and threshold (``{}`` when there is none).
+
+    Without `path`: the user's calibration, else the one shipped with skillc.
+    """
+    target = path or find_synonyms_path(language)
+    if target is None:
         return {}
+    if not target.is_file():
+        raise FileNotFoundError(f"no synonym calibration at {path}")
     data = json.loads(target.read_text(encoding="utf-8"))
     return {"layer": int(data["layer"]), "threshold": float(data["threshold"])}
 

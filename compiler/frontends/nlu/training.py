@@ -1,4 +1,9 @@
-"""Fine-tuning JointBERT on the generated data (CPU, a few minutes)."""
+"""Training JointBERT on the generated data (CPU, a few minutes).
+
+Two forms: a full fine-tune of the encoder (``TrainConfig.adapter = None``) or
+LoRA adapters on the frozen pretrained encoder (``TrainConfig.adapter`` a
+:class:`~.lora.LoraSpec`; needs peft), which saves a model of under 1 MB.
+"""
 
 from __future__ import annotations
 
@@ -19,12 +24,19 @@ from .data import Dataset, Example, slot_labels
 from .encoding import IGNORE, MAX_LENGTH, align
 from .inference import JointBertParser
 from .language import get_language
+from .lora import LoraSpec
 from .metrics import Report, evaluate
 
 
 @dataclass
 class TrainConfig:
-    """Hyper-parameters (JointBERT's, scaled for a small encoder on a CPU)."""
+    """Hyper-parameters (JointBERT's, scaled for a small encoder on a CPU).
+
+    `lr` is the encoder's learning rate: of all its weights in a full fine-tune,
+    of the adapters (and LayerNorms) with `adapter`.  The defaults are those of
+    the full fine-tune; `skillc nlu train` uses ``lora.ADAPTER_DEFAULTS`` (3 epochs,
+    lr and head_lr 2e-3) for the adapter form.
+    """
 
     epochs: int = 2
     batch_size: int = 32
@@ -38,6 +50,7 @@ class TrainConfig:
     max_steps: int | None = None  # stop early (tests)
     threads: int | None = None  # default: see pick_threads
     freeze_word_embeddings: bool = True  # keeps unseen words and typos near their pretrained vectors
+    adapter: LoraSpec | None = None  # LoRA on the frozen encoder instead of a full fine-tune
 
 
 @dataclass
@@ -127,7 +140,12 @@ def train(
     else:
         encoder_dir = Path(encoder) if encoder is not None else lang.encoder_dir()
         model = jb.JointBert.from_encoder(encoder_dir, len(intents), len(labels))
-        encoder_name = str(getattr(model.config, "_name_or_path", "") or encoder_dir.name)
+        encoder_name = lang.encoder_name if encoder is None else encoder_dir.name
+    encoder_info: dict[str, Any] = {"name": encoder_name}
+    if cfg.adapter is not None:
+        if not isinstance(encoder, BertConfig):
+            encoder_info["fingerprint"] = jb.encoder_fingerprint(encoder_dir)
+        jb.add_lora(model, cfg.adapter)
 
     if cfg.freeze_word_embeddings:
         model.bert.embeddings.word_embeddings.weight.requires_grad_(False)
@@ -135,6 +153,7 @@ def train(
     heads = [p for n, p in trainable if not n.startswith("bert.")]
     decay = [p for n, p in trainable if n.startswith("bert.") and p.ndim > 1]
     no_decay = [p for n, p in trainable if n.startswith("bert.") and p.ndim <= 1]
+    n_trainable = sum(p.numel() for _, p in trainable)
     optimizer = torch.optim.AdamW(
         [
             {"params": decay, "lr": cfg.lr, "weight_decay": cfg.weight_decay},
@@ -195,6 +214,10 @@ def train(
     seconds = time.perf_counter() - start
     if best_state is not None:
         model.load_state_dict(best_state)
+    adapter = None
+    if cfg.adapter is not None:  # from here on: the model as `load` rebuilds it (fp16 adapter merged)
+        adapter = jb.adapter_state(model)
+        model = jb.merged_copy(model, adapter, cfg.adapter)
     model.eval()
     parser = JointBertParser(model, tokenizer, {"intents": intents, "slot_labels": labels,
                                                 "max_length": cfg.max_length})
@@ -202,13 +225,14 @@ def train(
     test = evaluate(dataset.test, parser.parse_many([e.text for e in dataset.test])) if evaluate_test else None
     meta = {
         "language": lang.code,
-        "encoder": encoder_name,
+        "encoder": encoder_info,
         "intents": intents,
         "slot_labels": labels,
         "max_length": cfg.max_length,
         "train": {
             "epochs": cfg.epochs, "steps": step, "batch_size": cfg.batch_size, "lr": cfg.lr,
-            "seed": cfg.seed, "seconds": round(seconds, 1), "torch": torch.__version__,
+            "head_lr": cfg.head_lr, "seed": cfg.seed, "trainable_parameters": n_trainable,
+            "seconds": round(seconds, 1), "torch": torch.__version__,
             "threads": torch.get_num_threads(),
             "examples": len(dataset.train),
         },
@@ -216,7 +240,7 @@ def train(
         "history": history,
         "metrics": {"dev": dev.as_json(), **({"test": test.as_json()} if test else {})},
     }
-    jb.save(model, tokenizer, out_dir, meta)
+    jb.save(model, tokenizer, out_dir, meta, lora=cfg.adapter, adapter=adapter)
     return TrainResult(out_dir, seconds, dev, test, history)
 
 
