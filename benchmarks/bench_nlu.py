@@ -2,8 +2,8 @@
 
 Usage: python benchmarks/bench_nlu.py [--model DIR] [--n 200] [--threads 1]
 
-Needs the nlu extra and a trained model (`skillc nlu train`).  Prints the
-median time of one `parse` (what a teaching dialogue waits for per utterance),
+Needs the nlu extra; uses the model `parse` would (yours from `skillc nlu
+train`, else the shipped one).  Prints the median time of one `parse` (what a teaching dialogue waits for per utterance),
 the throughput of `parse_many` in batches of 64, and the median time of one
 synonym query against five candidates.
 """
