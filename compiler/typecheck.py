@@ -394,8 +394,13 @@ class _Checker:
             if owners:
                 self.check_shared_member_set(stmt, owners)
                 return
+            known = self.locals.get(stmt.key)
+            if known is not None and known != UNKNOWN_TYPE:
+                # a parameter, or a key set before: its type stays, the value must fit it
+                self.check_value(stmt.value, known, f"the key `{stmt.key}`", {})
+                return
             value_type = self.value_type(stmt.value)
-            self.locals.setdefault(stmt.key, value_type or UNKNOWN_TYPE)
+            self.locals[stmt.key] = value_type or UNKNOWN_TYPE
             return
         for cond in ir.conditions_of(stmt):
             self.check_cond(cond)
