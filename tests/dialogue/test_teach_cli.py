@@ -83,3 +83,18 @@ def test_repl(
     assert "robot> Executing the move to skill." in out
     assert 'import "assembly"' in out
     assert session.last_task is not None and session.last_task.name == "MoveTo"
+
+
+@pytest.mark.parametrize("word", ["quit", "Exit", "bye.", ":q"])
+def test_repl_ends_on_a_plain_quit(
+    word: str,
+    make_session: SessionFactory,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    lines: Iterator[str] = iter([word, "move to the FFC"])
+    monkeypatch.setattr(builtins, "input", lambda prompt="": next(lines))
+    session = make_session()
+    teach_cli._repl(session, None)
+    assert "Executing" not in capsys.readouterr().out
+    assert session.last_task is None

@@ -265,7 +265,7 @@ def _run_script(session: Any, script: Path, view: Any) -> None:
 HELP = """Talk to the robot: one instruction a line, e.g.
   assemble the SIM card              (teach a new skill: then its steps, then "that's it")
   transfer the SIM card to the phone (call a skill it knows)
-Commands: :library (print the library), :quit (or end of input)."""
+Commands: :library (print the library), :quit, quit or exit (or end of input)."""
 
 
 def _repl(session: Any, view: Any) -> None:
@@ -280,7 +280,7 @@ def _repl(session: Any, view: Any) -> None:
             return
         if not utterance or utterance.startswith("#"):
             continue
-        if utterance in (":quit", ":q", ":exit"):
+        if utterance.lower().rstrip(".!") in (":quit", ":q", ":exit", "quit", "exit", "bye"):
             return
         if utterance in (":library", ":lib"):
             click.echo(session.library.source(), nl=False)
