@@ -92,6 +92,11 @@ def record(
 
     from .recorder import Library, Quit, make, record_episode
 
+    if world_name != "assembly" and not world_name.startswith("metaworld:"):
+        raise ValueError(
+            f"cannot record in world `{world_name}`: demonstrations come from `assembly` "
+            "or `metaworld:<task>`"
+        )
     names = teacher_names(world_name)
     if teacher_name not in names:
         raise ValueError(

@@ -113,3 +113,15 @@ def test_metaworld_policy_demonstrations(tmp_path: Path, task: str) -> None:
     replay = CliRunner().invoke(cli, ["demo", "eval", str(example), "--world", f"metaworld:{task}",
                                       "--goal", task, "--seeds", "3"])
     assert replay.exit_code == 0, replay.output
+
+
+@pytest.mark.parametrize(("world", "teacher", "message"), [
+    ("moon", "flip", "cannot record in world `moon`"),
+    ("scripted", "interactive", "cannot record in world `scripted`"),
+    ("assembly", "juggle", "no teacher `juggle` for world assembly; available: front_camera"),
+])
+def test_record_refuses_unknown_worlds_and_teachers(world: str, teacher: str, message: str) -> None:
+    result = CliRunner().invoke(cli, ["demo", "record", "--world", world, "--teacher", teacher,
+                                      "-o", "never.jsonl"])
+    assert result.exit_code == 1
+    assert message in result.output and "Traceback" not in result.output
