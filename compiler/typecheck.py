@@ -265,6 +265,7 @@ class _Checker:
         self.type_names = set(ir.BUILTIN_TYPES) | set(scope.enums)
         # Per-definition state.
         self.locals: dict[str, str] = {}
+        self.parameters: frozenset[str] = frozenset()
         self.used: set[str] = set()
         self.context = ""
 
@@ -351,6 +352,7 @@ class _Checker:
 
     def check_definition(self, defn: ir.Primitive | ir.Skill) -> None:
         self.locals = {p.name: p.type.name for p in defn.params}
+        self.parameters = frozenset(self.locals)
         self.used = set()
         self.context = defn.name
         if isinstance(defn, ir.Primitive):
@@ -396,8 +398,7 @@ class _Checker:
                 return
             known = self.locals.get(stmt.key)
             if known is not None and known != UNKNOWN_TYPE:
-                # a parameter, or a key set before: its type stays, the value must fit it
-                self.check_value(stmt.value, known, f"the key `{stmt.key}`", {})
+                self.check_set_of_typed_key(stmt, known)
                 return
             value_type = self.value_type(stmt.value)
             self.locals[stmt.key] = value_type or UNKNOWN_TYPE
@@ -457,6 +458,22 @@ class _Checker:
                         stmt.origin,
                         hint=f"use 1..{n}, or a negative count from the end (-1 = all)",
                     )
+
+    def check_set_of_typed_key(self, stmt: ir.Set, known: str) -> None:
+        """``set key = v`` where ``key`` has a type: a parameter's type stays and ``v`` must fit it.
+
+        A local key set before may widen (an Object, then a Location: a Location;
+        an Int, then a Float: a Float), as one blackboard entry holds both.
+        """
+        what = f"the parameter `{stmt.key}`" if stmt.key in self.parameters else f"the key `{stmt.key}`"
+        if stmt.key not in self.parameters:
+            actual = self.value_type(stmt.value)
+            if actual is None or actual == UNKNOWN_TYPE or accepts(known, actual):
+                return
+            if accepts(actual, known):
+                self.locals[stmt.key] = actual
+                return
+        self.check_value(stmt.value, known, what, {})
 
     def check_shared_member_set(self, stmt: ir.Set, owners: list[str]) -> None:
         """``set key = m`` where ``m`` is a member of several enums: the key's type decides."""

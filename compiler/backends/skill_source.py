@@ -82,13 +82,13 @@ def format_literal(value: bool | int | float | str) -> str:
     return '"' + re.sub(r'[\\"\n\t]', lambda m: _ESCAPES[m.group()], value) + '"'
 
 
+def _format_arg(arg: ir.Arg) -> str:
+    return f"{arg.keyword}={format_value(arg.value)}" if arg.keyword else format_value(arg.value)
+
+
 def format_call(call: ir.Call) -> str:
     """``name(a, b, key=c)``."""
-    args = ", ".join(
-        (f"{a.keyword}={format_value(a.value)}" if a.keyword else format_value(a.value))
-        for a in call.args
-    )
-    return f"{call.name}({args})"
+    return f"{call.name}({', '.join(_format_arg(a) for a in call.args)})"
 
 
 _PRECEDENCE = {ir.Or: 1, ir.And: 2, ir.Not: 3}
@@ -243,24 +243,50 @@ class _Printer:
         items: list[tuple[str, int, int]],
         close: Position,
         tail: str,
+        depth: int = 0,
     ) -> None:
         """A bracketed list with comments inside, one item a line (each with a comma).
 
         ``items`` are (text, first source line, last source line); ``close`` is
-        where the closing bracket is, and ``tail`` the text of the last line.  A
-        comment after an item on its line stays after it; one on a line of its
-        own stays between the items it was between.
+        where the closing bracket is, and ``tail`` the text of the last line;
+        ``depth`` is the indentation of the head.  A comment after an item on
+        its line stays after it; one on a line of its own stays between the
+        items it was between.
         """
+        inner = INDENT * (depth + 1)
         first_line = items[0][1] if items else close[0]
         self.lines.append(head + (self.trailing(head_line) if first_line > head_line else ""))
         for index, (text, first, last) in enumerate(items):
-            self.flush_before(first, 1)
+            self.flush_before(first, depth + 1)
             next_first = items[index + 1][1] if index + 1 < len(items) else close[0]
             self.lines.append(
-                INDENT + text + "," + (self.trailing(last) if next_first > last else "")
+                inner + text + "," + (self.trailing(last) if next_first > last else "")
             )
-        self.flush_before(close[0], 1)
+        self.flush_before(close[0], depth + 1)
         self.lines.append(tail + self.trailing(close[0]))
+
+    def call(self, call: ir.Call, depth: int) -> None:
+        """A call statement: on one line, or one argument a line when a comment lies inside."""
+        line = _line(call.origin)
+        if line:
+            self.flush_before(line, depth)
+        ends = [_arg_end(a) for a in call.args]
+        last = max((e for e in ends if e is not None), default=None)
+        close = self._closer(self.parens, last) if call.args else None
+        if close is None or not self._comment_before(close):
+            if close is not None and close[0] > line:
+                # a call over several lines, no comment inside: one line, and the comment
+                # after its `)` trails it
+                self.lines.append(INDENT * depth + format_call(call) + self.trailing(close[0]))
+                return
+            self.emit(depth, format_call(call), call.origin)
+            return
+        items = [
+            (_format_arg(a), _line(a.origin) or line, (end or (line, 0))[0])
+            for a, end in zip(call.args, ends, strict=True)
+        ]
+        indent = INDENT * depth
+        self.listing(f"{indent}{call.name}(", line, items, close, f"{indent})", depth)
 
     def params_close(self, params: tuple[ir.Param, ...]) -> Position | None:
         """The `)` of a parameter list with a comment inside, else None.
@@ -407,7 +433,7 @@ class _Printer:
 
     def stmt(self, stmt: ir.Stmt, depth: int) -> None:
         if isinstance(stmt, ir.Call):
-            self.emit(depth, format_call(stmt), stmt.origin)
+            self.call(stmt, depth)
         elif isinstance(stmt, ir.Check):
             self.emit(depth, "check " + format_cond(stmt.cond), stmt.origin)
         elif isinstance(stmt, ir.Set):
@@ -558,6 +584,11 @@ def _end(origin: ir.Origin) -> Position | None:
 def _body_end(body: ir.Body, owner: ir.Origin) -> Position | None:
     """Where a body's last statement ends; where its owner starts when it is empty."""
     return _end(body[-1].origin) if body else _start(owner)
+
+
+def _arg_end(arg: ir.Arg) -> Position | None:
+    ends = [e for e in (_end(arg.origin), _end(arg.value.origin)) if e is not None]
+    return max(ends) if ends else None
 
 
 def _param_end(param: ir.Param) -> Position | None:
