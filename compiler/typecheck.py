@@ -465,7 +465,6 @@ class _Checker:
         A local key set before may widen (an Object, then a Location: a Location;
         an Int, then a Float: a Float), as one blackboard entry holds both.
         """
-        what = f"the parameter `{stmt.key}`" if stmt.key in self.parameters else f"the key `{stmt.key}`"
         if stmt.key not in self.parameters:
             actual = self.value_type(stmt.value)
             if actual is None or actual == UNKNOWN_TYPE or accepts(known, actual):
@@ -473,14 +472,18 @@ class _Checker:
             if accepts(actual, known):
                 self.locals[stmt.key] = actual
                 return
-        self.check_value(stmt.value, known, what, {})
+        self.check_value(stmt.value, known, self.key_words(stmt.key), {})
+
+    def key_words(self, key: str) -> str:
+        """How a message names the key of a `set`: "the parameter `k`" or "the key `k`"."""
+        return f"the parameter `{key}`" if key in self.parameters else f"the key `{key}`"
 
     def check_shared_member_set(self, stmt: ir.Set, owners: list[str]) -> None:
         """``set key = m`` where ``m`` is a member of several enums: the key's type decides."""
         assert isinstance(stmt.value, ir.Name)
         known = self.locals.get(stmt.key)
         if known is not None:
-            self.check_value(stmt.value, known, f"`{stmt.key}`", {})
+            self.check_value(stmt.value, known, self.key_words(stmt.key), {})
             return
         self.sink.add(
             E_TYPE,

@@ -50,33 +50,30 @@ def _compile(file: Path, main: str | None, level: int) -> Document:
 
 def _load_document(
     file: Path, main: str | None, level: int = 0, episodes: bool = True
-) -> tuple[Document, str | None]:
-    """The document to run and the main tree to ask the loader for."""
+) -> tuple[Document, str | None, str | None]:
+    """The document, the main tree to ask the loader for, and the learned policy it runs.
+
+    With ``episodes`` and no ``main``, a learned policy X runs as its whole
+    episode, ``X_episode`` (then X is the third value; None otherwise).
+    """
     if not file.exists():
         _fail(f"{file}: error: no such file")
     if file.suffix == ".skill":
         doc = _compile(file, main, 0)
-        episode = _episode_tree(doc, main) if episodes else None
-        if level:
-            # the optimiser drops definitions the main tree does not reach: keep the episode
-            optimised = _compile(file, episode or main, level)
-            if episode is not None:
-                optimised.main_tree_to_execute = doc.main_tree_to_execute
-            doc = optimised
-        return doc, (main if main is not None and main in doc.trees else None)
-    if level:
+    elif level:
         raise click.UsageError("-O applies to .skill files; an .xml tree runs as it is")
-    return parse_file(file), main
-
-
-def _episode_tree(doc: Document, main: str | None) -> str | None:
-    """``X_episode`` when no tree was asked for and the main tree X has one (a learned policy)."""
-    if main is not None:
-        return None
-    chosen = doc.main_tree_to_execute
-    if chosen is not None and f"{chosen}_episode" in doc.trees:
-        return f"{chosen}_episode"
-    return None
+    else:
+        doc = parse_file(file)
+    episode = doc.episode_tree() if episodes and main is None else None
+    policy = doc.main_tree_to_execute if episode is not None else None
+    if level:
+        # the optimiser drops definitions the main tree does not reach: make the episode main
+        doc = _compile(file, episode or main, level)
+    if episode is not None:
+        return doc, episode, policy
+    if file.suffix == ".skill":
+        return doc, (main if main is not None and main in doc.trees else None), None
+    return doc, main, None
 
 
 def _write_trace(records: list[dict[str, Any]], out: IO[str]) -> None:
@@ -165,15 +162,12 @@ def run_command(
         # the scripted world scripts the history leaves like any other leaf, so a whole
         # episode means nothing there: it runs the task, one decision of the policy
         episodes = world_name != "scripted"
-        doc, loader_main = _load_document(file, main_tree, level, episodes)
+        doc, loader_main, policy = _load_document(file, main_tree, level, episodes)
     except LoadError as exc:
         _fail(exc.render())
-    episode = _episode_tree(doc, main_tree) if episodes else None
-    if episode is not None:
-        click.echo(f"note: running {episode}, the whole episode of the learned policy "
-                   f"{doc.main_tree_to_execute} (--main {doc.main_tree_to_execute} runs one decision)",
-                   err=True)
-        loader_main = episode
+    if policy is not None:
+        click.echo(f"note: running {loader_main}, the whole episode of the learned policy "
+                   f"{policy} (--main {policy} runs one decision)", err=True)
     try:
         declared = doc.declared_leaves()
         world = with_history(make_world(world_name, seed=seed, outcomes=outcomes,

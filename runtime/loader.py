@@ -113,6 +113,14 @@ class Document:
         return {m.id: m.kind for m in self.models.values()
                 if m.kind in LEAF_KINDS and m.id not in BUILTINS}
 
+    def episode_tree(self) -> str | None:
+        """``X_episode`` when the main tree X has one: a policy learned by `skillc learn`,
+        whose whole episode that tree runs (X itself is one decision)."""
+        main = self.main_tree_to_execute
+        if main is not None and f"{main}_episode" in self.trees:
+            return f"{main}_episode"
+        return None
+
     def main_tree(self, main: str | None = None) -> str:
         """The ID of the tree to execute: ``main``, ``main_tree_to_execute`` or the only one."""
         errors: list[LoadMessage] = []

@@ -53,10 +53,7 @@ def load(path: str) -> Document:
 
 def default_main(doc: Document) -> str | None:
     """``X_episode`` when the file's main tree X has an episode skill, else the main tree."""
-    main = doc.main_tree_to_execute
-    if main is not None and f"{main}_episode" in doc.trees:
-        return f"{main}_episode"
-    return main
+    return doc.episode_tree() or doc.main_tree_to_execute
 
 
 def evaluate(

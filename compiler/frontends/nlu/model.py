@@ -34,6 +34,7 @@ from transformers import AutoTokenizer, BertConfig, BertModel
 from transformers.utils import logging as hf_logging
 
 from .lora import LORA, LoraSpec
+from .paths import MODEL_FILE
 
 hf_logging.set_verbosity_error()  # type: ignore[no-untyped-call]
 hf_logging.disable_progress_bar()  # type: ignore[no-untyped-call]
@@ -41,7 +42,7 @@ hf_logging.disable_progress_bar()  # type: ignore[no-untyped-call]
 WEIGHTS = "model.safetensors"
 ADAPTER_WEIGHTS = "adapter.safetensors"
 BERT_CONFIG = "bert_config.json"
-NLU_CONFIG = "nlu.json"
+NLU_CONFIG = MODEL_FILE
 FORMAT = 1
 FULL = "full"
 

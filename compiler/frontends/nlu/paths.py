@@ -18,7 +18,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-MODEL_FILE = "nlu.json"  # the file that makes a directory a model (model.NLU_CONFIG)
+MODEL_FILE = "nlu.json"
+"""The file that makes a directory a model: its metadata (``model.NLU_CONFIG``)."""
 
 
 def skillc_home() -> Path:
