@@ -33,8 +33,8 @@ from typing import Any
 
 from skillc.runtime.loader import build_tree, parse_string
 from skillc.runtime.nodes import controls, leaves
+from skillc.runtime.status import Status
 from skillc.runtime.tree import Tree
-from skillc.runtime.worlds.base import Status
 from skillc.runtime.worlds.scripted import ScriptedWorld
 
 # --------------------------------------------------------------------------- tree shapes

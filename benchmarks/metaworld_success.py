@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from skillc.runtime.worlds.base import Status
+from skillc.runtime.status import Status
 from skillc.runtime.worlds.metaworld import REFERENCE_PLANS, TASKS, MetaWorldWorld, run_plan
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "metaworld"

@@ -6,11 +6,7 @@ Diagnostics go to stderr; results (XML, source, tables) to stdout or ``-o``.
 
 from __future__ import annotations
 
-import errno
 import json
-import os
-import secrets
-import stat
 import sys
 from pathlib import Path
 
@@ -18,47 +14,10 @@ import click
 
 from . import api
 from .diagnostics import DiagnosticSink
+from .fileio import write_atomically
 from .passes import PASS_NAMES, PASSES, PassUnavailable, passes_at
 
 EXIT_OK, EXIT_DIAGNOSTICS, EXIT_USAGE = 0, 1, 2
-_O_BINARY = getattr(os, "O_BINARY", 0)  # Windows: no newline translation
-
-
-def _create_temporary(path: Path) -> tuple[int, Path]:
-    """A new, empty file beside ``path``, made like ``open(…, "x")`` makes one (the umask applies)."""
-    for _ in range(100):
-        tmp = path.parent / f".{path.name}.{secrets.token_hex(4)}.tmp"
-        try:
-            return os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | _O_BINARY, 0o666), tmp
-        except FileExistsError:
-            continue
-    raise FileExistsError(errno.EEXIST, "no free temporary file name", str(path.parent))
-
-
-def write_atomically(path: Path, data: bytes) -> None:
-    """Write a file so that readers see the old or the new content, never a torn one.
-
-    A new file gets the mode ``open()`` would give it (0666 less the umask); a
-    file that is replaced keeps its mode.
-    """
-    path = path.resolve()
-    try:
-        mode: int | None = stat.S_IMODE(path.stat().st_mode)
-    except FileNotFoundError:
-        mode = None
-    fd, tmp = _create_temporary(path)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        if mode is not None:
-            os.chmod(tmp, mode)
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-
 
 def _emit(data: str, output: Path | None) -> None:
     if output is None:

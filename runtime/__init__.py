@@ -18,9 +18,10 @@ from __future__ import annotations
 from .errors import LoadError, LoadMessage, TreeError
 from .executor import DEFAULT_MAX_TICKS, RunResult, run
 from .loader import Document, build_tree, check_document, load_tree, parse_file, parse_string
+from .status import Status
 from .tree import Tree
 from .worlds import WORLDS, make_world
-from .worlds.base import GoalReport, LeafSpec, Status, World, WorldError
+from .worlds.base import GoalReport, LeafSpec, World, WorldError
 
 __all__ = [
     "DEFAULT_MAX_TICKS",

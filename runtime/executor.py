@@ -12,8 +12,9 @@ from typing import Any
 
 from .errors import TreeError
 from .nodes.base import FAILURE, RUNNING, SKIPPED, SUCCESS
+from .status import Status
 from .tree import Tree
-from .worlds.base import Status, World
+from .worlds.base import World
 
 DEFAULT_MAX_TICKS = 10_000
 

@@ -8,7 +8,7 @@ from typing import Any
 from .blackboard import Blackboard
 from .nodes.base import FAILURE, IDLE, RUNNING, SUCCESS, Context, Node
 from .nodes.leaves import WorldLeaf
-from .worlds.base import Status
+from .status import Status
 
 
 class Tree:

@@ -10,6 +10,7 @@ import click
 import pytest
 from click.testing import CliRunner, Result
 from skillc.compiler import cli as cli_module
+from skillc.compiler import fileio
 from skillc.compiler.cli import cli
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -164,7 +165,7 @@ def test_interrupted_write_leaves_old_target_and_no_temp(
     def boom(*args: object) -> None:
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(cli_module.os, failing, boom)
+    monkeypatch.setattr(fileio.os, failing, boom)
     absent = tmp_path / "new.xml"
     result = run("compile", source, "-o", absent)
     assert result.exit_code == 1 and "cannot write" in result.stderr
@@ -183,8 +184,8 @@ def test_output_into_missing_directory_is_an_error(tmp_path: Path) -> None:
 
 def test_write_atomically_directly(tmp_path: Path) -> None:
     target = tmp_path / "x.bin"
-    cli_module.write_atomically(target, b"one")
-    cli_module.write_atomically(target, b"two")
+    fileio.write_atomically(target, b"one")
+    fileio.write_atomically(target, b"two")
     assert target.read_bytes() == b"two"
     assert os.listdir(tmp_path) == ["x.bin"]
 

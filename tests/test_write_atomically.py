@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 from skillc.compiler import cli as cli_module
+from skillc.compiler import fileio
 
 pytestmark = pytest.mark.skipif(sys.platform == "win32", reason="POSIX file modes")
 
@@ -34,7 +35,7 @@ def mode(path: Path) -> int:
 def test_a_new_file_gets_the_mode_open_would_give(tmp_path: Path, mask: int, expected: int) -> None:
     target = tmp_path / "new.xml"
     with umask(mask):
-        cli_module.write_atomically(target, b"data")
+        fileio.write_atomically(target, b"data")
         with open(tmp_path / "plain.xml", "wb") as handle:
             handle.write(b"data")
     assert mode(target) == expected == mode(tmp_path / "plain.xml")
@@ -48,7 +49,7 @@ def test_a_replaced_file_keeps_its_mode(tmp_path: Path, existing: int) -> None:
     target.write_bytes(b"old")
     target.chmod(existing)
     with umask(0o022):
-        cli_module.write_atomically(target, b"new")
+        fileio.write_atomically(target, b"new")
     assert target.read_bytes() == b"new"
     assert mode(target) == existing
     assert os.listdir(tmp_path) == ["old.xml"]
@@ -59,7 +60,7 @@ def test_a_symlink_is_followed_and_the_target_keeps_its_mode(tmp_path: Path) -> 
     real.write_bytes(b"old")
     real.chmod(0o640)
     (tmp_path / "link.xml").symlink_to(real)
-    cli_module.write_atomically(tmp_path / "link.xml", b"new")
+    fileio.write_atomically(tmp_path / "link.xml", b"new")
     assert (tmp_path / "link.xml").is_symlink()
     assert real.read_bytes() == b"new" and mode(real) == 0o640
 

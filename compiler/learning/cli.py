@@ -30,7 +30,7 @@ def _report(sink: DiagnosticSink) -> None:
 
 
 def _write(data: str, output: Path | None) -> None:
-    from ..cli import write_atomically
+    from ..fileio import write_atomically
 
     if output is None:
         sys.stdout.write(data)

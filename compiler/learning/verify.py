@@ -101,7 +101,7 @@ class _ProbeLeaf:
         return canonical_text(self.leaf.name, self.leaf.params, values)
 
     def on_start(self, inputs: Mapping[str, Any]) -> Any:
-        from skillc.runtime.worlds.base import Status
+        from skillc.runtime.status import Status
 
         text = self.text(inputs)
         if self.leaf.kind == "condition":
@@ -146,7 +146,7 @@ class _ProbeWorld:
 
 
 def _tick(tree: Any) -> None:
-    from skillc.runtime.worlds.base import Status
+    from skillc.runtime.status import Status
 
     for _ in range(16):
         if tree.tick_once() is not Status.RUNNING:

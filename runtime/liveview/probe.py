@@ -18,8 +18,8 @@ from __future__ import annotations
 from typing import Any
 
 from ..nodes.base import IDLE, Node
+from ..status import Status
 from ..tree import Tree
-from ..worlds.base import Status
 
 
 class StatusProbe:

@@ -18,7 +18,7 @@ from typing import Any, ClassVar
 from ..blackboard import EMPTY
 from ..errors import TreeError
 from ..ports import ConversionError
-from ..worlds.base import Status
+from ..status import Status
 
 IDLE = Status.IDLE
 RUNNING = Status.RUNNING

@@ -9,7 +9,7 @@ in BT.CPP every node of a ``Tree`` has a wake-up signal, so the condition
 from __future__ import annotations
 
 from ..ports import ConversionError, convert_literal
-from ..worlds.base import Status
+from ..status import Status
 from .base import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, ControlNode, Node, Param, TreeError
 
 

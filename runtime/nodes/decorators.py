@@ -11,7 +11,7 @@ step has no effect and is left out.
 from __future__ import annotations
 
 from ..errors import TreeError
-from ..worlds.base import Status
+from ..status import Status
 from .base import (
     FAILURE,
     IDLE,

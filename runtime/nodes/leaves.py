@@ -27,7 +27,8 @@ from typing import Any
 
 from ..blackboard import EMPTY, Blackboard, Entry
 from ..ports import COERCE, ConversionError, kind_of
-from ..worlds.base import Leaf, Status
+from ..status import Status
+from ..worlds.base import Leaf
 from .base import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Context, Node, Param, TreeError
 
 NO_INPUTS: Mapping[str, Any] = MappingProxyType({})

@@ -15,7 +15,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from ..worlds.base import Status, World
+from ..status import Status
+from ..worlds.base import World
 
 
 @dataclass(frozen=True, slots=True)

@@ -19,7 +19,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import IO
 
-from ..worlds.base import Status, World
+from ..status import Status
+from ..worlds.base import World
 from .recorder import Quit
 
 HELP = (

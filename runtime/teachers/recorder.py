@@ -20,8 +20,9 @@ from typing import IO, Any, Protocol
 
 from ..executor import run
 from ..loader import Document, build_tree, parse_string
+from ..status import Status
 from ..worlds import make_world
-from ..worlds.base import LeafSpec, Status, World
+from ..worlds.base import LeafSpec, World
 
 DEFAULT_ACTION_TICKS = 5000
 """A primitive that is still running after this many ticks counts as failed."""

@@ -15,7 +15,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from .base import GoalReport, Leaf, LeafSpec, Status, World, WorldError
+from ..status import Status
+from .base import GoalReport, Leaf, LeafSpec, World, WorldError
 
 WORLDS: tuple[str, ...] = ("scripted", "assembly", "metaworld:<task>")
 """The world names ``make_world`` accepts (``<task>`` is a MetaWorld task name)."""

@@ -31,7 +31,8 @@ from typing import Any
 
 import numpy as np
 
-from .base import GoalReport, Leaf, LeafSpec, Status, WorldError
+from ..status import Status
+from .base import GoalReport, Leaf, LeafSpec, WorldError
 
 _MUJOCO_ERROR: Exception | None = None
 try:  # the simulation extra is optional; the world says so when it is missing

@@ -19,25 +19,11 @@ A condition is a leaf whose ``on_start`` never returns RUNNING.
 
 from __future__ import annotations
 
-import enum
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol
 
-
-class Status(enum.Enum):
-    """A node's status, as BehaviorTree.CPP names them."""
-
-    IDLE = "IDLE"
-    """Not ticked since it was last reset or halted."""
-    RUNNING = "RUNNING"
-    """Still working: tick it again."""
-    SUCCESS = "SUCCESS"
-    """Finished and achieved its goal."""
-    FAILURE = "FAILURE"
-    """Finished without achieving its goal."""
-    SKIPPED = "SKIPPED"
-    """Not executed (a pre-condition skipped it)."""
+from ..status import Status
 
 
 class Leaf(Protocol):

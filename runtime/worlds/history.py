@@ -26,7 +26,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from .base import GoalReport, Leaf, LeafSpec, Status, World, WorldError
+from ..status import Status
+from .base import GoalReport, Leaf, LeafSpec, World, WorldError
 
 NOTE_ACTION = "note_action"
 LAST_ACTION_IS = "last_action_is"

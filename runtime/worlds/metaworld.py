@@ -48,7 +48,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar, cast
 
-from skillc.runtime.worlds.base import GoalReport, Leaf, LeafSpec, Status, WorldError
+from skillc.runtime.status import Status
+from skillc.runtime.worlds.base import GoalReport, Leaf, LeafSpec, WorldError
 
 try:  # the simulation extra is optional
     import numpy as np

@@ -25,7 +25,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from .base import GoalReport, Leaf, LeafSpec, Status, WorldError
+from ..status import Status
+from .base import GoalReport, Leaf, LeafSpec, WorldError
 
 _LINE = re.compile(r"\s*([^\s:#]+)\s*:\s*(.*)\Z")
 _STATUS = re.compile(r"([A-Za-z]+)(?:\*([0-9]+))?\Z")

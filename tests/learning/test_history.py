@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from skillc.runtime.status import Status
 from skillc.runtime.worlds import make_world
-from skillc.runtime.worlds.base import LeafSpec, Status
+from skillc.runtime.worlds.base import LeafSpec
 from skillc.runtime.worlds.history import HistoryWorld, with_history
 
 

@@ -16,7 +16,7 @@ from typing import Any
 
 from skillc.runtime.errors import TreeError
 from skillc.runtime.loader import load_tree
-from skillc.runtime.worlds.base import Status
+from skillc.runtime.status import Status
 from skillc.runtime.worlds.scripted import ScriptedWorld
 
 TickLog = tuple[str, list[tuple[str, str]]]

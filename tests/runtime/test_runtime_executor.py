@@ -10,8 +10,9 @@ import pytest
 from rt_support import document
 from skillc.runtime.executor import run
 from skillc.runtime.loader import load_tree
+from skillc.runtime.status import Status
 from skillc.runtime.worlds import WORLDS, make_world
-from skillc.runtime.worlds.base import GoalReport, LeafSpec, Status, WorldError
+from skillc.runtime.worlds.base import GoalReport, LeafSpec, WorldError
 from skillc.runtime.worlds.scripted import OutcomesError, ScriptedWorld, parse_outcomes
 
 LEAVES = {"a": "Action", "b": "Action", "c": "Condition"}

@@ -20,8 +20,9 @@ import pytest
 
 pytest.importorskip("mujoco", reason="the assembly world needs the sim extra (mujoco)")
 
+from skillc.runtime.status import Status
 from skillc.runtime.worlds.assembly import MOVE_TOL, OBJECTS, AssemblyWorld
-from skillc.runtime.worlds.base import LeafSpec, Status, WorldError
+from skillc.runtime.worlds.base import LeafSpec, WorldError
 
 pytestmark = pytest.mark.sim
 

@@ -14,7 +14,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from skillc.runtime.worlds.base import LeafSpec, Status, WorldError
+from skillc.runtime.status import Status
+from skillc.runtime.worlds.base import LeafSpec, WorldError
 from skillc.runtime.worlds.metaworld import (
     AXES,
     REFERENCE_PLANS,

@@ -10,7 +10,7 @@ A library directory holds
   with ``skillc run library.xml --main NAME``).
 
 Both files are rewritten after every change with
-:func:`skillc.compiler.cli.write_atomically` (temporary file, fsync,
+:func:`skillc.compiler.fileio.write_atomically` (temporary file, fsync,
 ``os.replace``): a reader, or a process killed mid-save, sees the previous
 or the new version of each file, never a torn one.  ``library.skill`` is
 written first; it is the file a session loads.
@@ -251,7 +251,7 @@ class SkillLibrary:
 
     def save(self) -> SaveReport:
         """Write ``library.skill`` then ``library.xml`` into :attr:`directory`, atomically."""
-        from ...cli import write_atomically
+        from ...fileio import write_atomically
 
         if self.directory is None:
             raise LibraryError("the library has no directory to be saved in")
