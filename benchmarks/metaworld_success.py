@@ -4,9 +4,10 @@ Runs each task of ``examples/metaworld/`` for seeds 0..N-1 and prints, per task,
 MetaWorld's ``info["success"]`` after the run, the tree's own status, the
 environment steps taken and the stepping rate.
 
-By default the tasks run through the world's sequential reference driver
-(``run_plan`` over ``REFERENCE_PLANS``, the Python mirror of each example,
-checked against the `.skill` files by ``tests/worlds/test_metaworld.py``);
+By default the tasks run through the sequential reference driver of
+``tests/worlds/metaworld_mirror.py`` (``run_plan`` over ``REFERENCE_PLANS``, the
+Python mirror of each example, checked against the `.skill` files by
+``tests/worlds/test_metaworld.py``);
 ``--executor`` compiles each example with ``skillc`` and runs the BT.CPP XML
 in the runtime's executor instead (one more step per run: the executor
 advances the world after the final tick too).
@@ -25,9 +26,14 @@ from pathlib import Path
 from typing import Any
 
 from skillc.runtime.status import Status
-from skillc.runtime.worlds.metaworld import REFERENCE_PLANS, TASKS, MetaWorldWorld, run_plan
+from skillc.runtime.worlds.metaworld import TASKS, MetaWorldWorld
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "metaworld"
+ROOT = Path(__file__).resolve().parents[1]
+# the reference driver is test support (tests/worlds/metaworld_mirror.py), not part of the package
+sys.path.insert(0, str(ROOT))
+from tests.worlds.metaworld_mirror import REFERENCE_PLANS, run_plan  # noqa: E402
+
+EXAMPLES = ROOT / "examples" / "metaworld"
 MAX_TICKS = 600
 """A guard for the executor: MetaWorld ends the episode after 500 steps anyway."""
 

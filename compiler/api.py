@@ -9,33 +9,28 @@ pyeda) raises :class:`skillc.compiler.passes.PassUnavailable`.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from . import ir
-from .diagnostics import E_MAIN, E_NESTING, E_TOO_LARGE, W_EMPTY_LIBRARY, DiagnosticSink, suggest
-from .frontends.btcpp_xml import DecompileResult
+from . import messages as msg
+from .diagnostics import DiagnosticSink, Outcome, suggest
 from .frontends.loader import load_program, program_from_text
 from .frontends.source import MAX_SOURCE_BYTES, no_cyclic_gc
 from .typecheck import Scope, build_scope, check_program
 
+if TYPE_CHECKING:  # the XML importer (lxml, its node tables) loads only for `decompile`
+    from .frontends.btcpp_xml import DecompileResult
+
 
 @dataclass
-class Result:
+class Result(Outcome):
     """Diagnostics of a run, plus what it produced."""
 
-    sink: DiagnosticSink = field(default_factory=DiagnosticSink)
     program: ir.Program | None = None
     scope: Scope | None = None
-
-    @property
-    def ok(self) -> bool:
-        """True when no error was reported."""
-        return not self.sink.has_errors
-
-    def render(self) -> str:
-        """The diagnostics as text (empty when there are none)."""
-        return self.sink.render()
 
 
 @dataclass
@@ -51,35 +46,45 @@ class CompileResult(Result):
 
 
 @no_cyclic_gc()
-def check_path(path: Path) -> Result:
-    """Parse and check a file and its imports."""
+def check_path(path: Path, include: Sequence[Path | str] = ()) -> Result:
+    """Parse and check a file and its imports (``include``: the ``-I`` folders).
+
+    A file that defines nothing to run or call gets W103, as it does from
+    :func:`compile_path`.
+    """
     result = Result()
     try:
-        result.program = load_program(path, result.sink)
+        result.program = load_program(path, result.sink, include)
         if result.program is not None:
             result.scope = check_program(result.program, result.sink)
+            if result.ok:
+                _warn_if_no_trees(result.program, result.sink)
     except RecursionError:
-        result.sink.add(E_NESTING, "the input is nested too deeply", ir.Origin(str(path)))
+        result.sink.report(msg.INPUT_TOO_DEEP, ir.Origin(str(path)))
     return result
 
 
 @no_cyclic_gc()
-def check_text(text: str, shown: str = "<input>", base_dir: Path | None = None) -> Result:
-    """Parse and check source text (imports resolve from ``base_dir``)."""
+def check_text(
+    text: str,
+    shown: str = "<input>",
+    base_dir: Path | None = None,
+    include: Sequence[Path | str] = (),
+) -> Result:
+    """Parse and check source text (imports resolve from ``base_dir``, then ``include``)."""
     result = Result()
     if len(text) > MAX_SOURCE_BYTES:
-        result.sink.add(
-            E_TOO_LARGE,
-            f"the input is larger than {MAX_SOURCE_BYTES // 2**20} MiB",
+        result.sink.report(
+            msg.INPUT_TOO_LARGE.format(mib=MAX_SOURCE_BYTES // 2**20),
             ir.Origin(shown),
         )
         return result
     try:
-        result.program = program_from_text(text, shown, result.sink, base_dir)
+        result.program = program_from_text(text, shown, result.sink, base_dir, include)
         if result.program is not None:
             result.scope = check_program(result.program, result.sink)
     except RecursionError:
-        result.sink.add(E_NESTING, "the input is nested too deeply", ir.Origin(shown))
+        result.sink.report(msg.INPUT_TOO_DEEP, ir.Origin(shown))
     return result
 
 
@@ -92,9 +97,8 @@ def choose_main(
         if main in scope.definitions:
             return main
         names = [d.name for d in scope.definitions.values()]
-        sink.add(
-            E_MAIN,
-            f"there is no task or skill `{main}`",
+        sink.report(
+            msg.NO_SUCH_MAIN.format(main=main),
             ir.Origin(program.root),
             hint=suggest(main, names),
         )
@@ -103,18 +107,19 @@ def choose_main(
     if len(tasks) == 1:
         return tasks[0].name
     if len(tasks) > 1:
-        sink.add(
-            E_MAIN,
-            f"{len(tasks)} tasks are defined ({', '.join(t.name for t in tasks)}): choose one",
+        sink.report(
+            msg.SEVERAL_TASKS.format(count=len(tasks), names=", ".join(t.name for t in tasks)),
             tasks[1].origin,
-            hint=f"pass `--main {tasks[0].name}`",
+            hint=msg.HINT_CHOOSE_MAIN.format(name=tasks[0].name),
         )
         return None
-    if not root_defs:
-        sink.add(
-            W_EMPTY_LIBRARY, "the file defines no skill, primitive or task", ir.Origin(program.root)
-        )
     return None
+
+
+def _warn_if_no_trees(program: ir.Program, sink: DiagnosticSink) -> None:
+    """W103 when the root file defines no skill, primitive or task (nothing to compile)."""
+    if not any(isinstance(d, ir.Primitive | ir.Skill) for d in program.root_module.decls):
+        sink.report(msg.EMPTY_LIBRARY, ir.Origin(program.root))
 
 
 def _require_level(level: int) -> None:
@@ -155,16 +160,18 @@ def compile_program(
             result.optimized = program
         result.xml = emit_xml(program, scope, chosen).decode("utf-8")
     except RecursionError:
-        result.sink.add(
-            E_NESTING, "the program is nested too deeply", ir.Origin(result.program.root)
-        )
+        result.sink.report(msg.PROGRAM_TOO_DEEP, ir.Origin(result.program.root))
     result.main = chosen
     return result
 
 
 @no_cyclic_gc()
 def compile_path(
-    path: Path, main: str | None = None, level: int = 0, dump_after: str | None = None
+    path: Path,
+    main: str | None = None,
+    level: int = 0,
+    dump_after: str | None = None,
+    include: Sequence[Path | str] = (),
 ) -> CompileResult:
     """Compile a `.skill` file to BehaviorTree.CPP v4 XML text (``-O<level>``).
 
@@ -172,7 +179,7 @@ def compile_path(
     cannot run here (``-O2`` without pyeda), before reading the file.
     """
     _require_level(level)
-    checked = check_path(path)
+    checked = check_path(path, include)
     result = CompileResult(sink=checked.sink, program=checked.program, scope=checked.scope)
     return compile_program(result, main, level, dump_after)
 
@@ -185,10 +192,13 @@ def compile_text(
     base_dir: Path | None = None,
     level: int = 0,
     dump_after: str | None = None,
+    include: Sequence[Path | str] = (),
 ) -> CompileResult:
     """Compile source text to XML text (``-O<level>``); raises like :func:`compile_path`."""
     _require_level(level)
-    checked = check_text(text, shown, base_dir)
+    checked = check_text(text, shown, base_dir, include)
+    if checked.program is not None and checked.ok:
+        _warn_if_no_trees(checked.program, checked.sink)
     result = CompileResult(sink=checked.sink, program=checked.program, scope=checked.scope)
     return compile_program(result, main, level, dump_after)
 

@@ -1,7 +1,11 @@
 """Diagnostics: codes from one registry, positioned messages, rendering.
 
-A diagnostic is data.  Front ends and the checker collect them (one run
-reports all it can); the CLI renders them and maps them to exit codes.
+A diagnostic is data.  Every phase (the front ends, the checker, the passes,
+the runtime's tree loader) collects them (one run reports all it can); the
+CLI renders them and maps them to exit codes.  The message texts live in
+:mod:`skillc.compiler.messages`, one constant per message.  This module is
+the foundation of the compiler: it imports nothing else from skillc, so the
+IR (which takes :class:`Origin` from here) and the runtime can both use it.
 Rendered form::
 
     examples/x.skill:3:14: error[E010]: undefined name `sim_crd`
@@ -17,7 +21,25 @@ import enum
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
-from .ir import Origin
+
+@dataclass(frozen=True, slots=True)
+class Origin:
+    """Where something came from: a node of the IR, a diagnostic, an XML element.
+
+    ``kind`` is ``source`` for parsed `.skill` text (then line/col are 1-based and
+    the end is exclusive), ``xml`` for an imported tree file, ``demo`` for a line
+    of a demonstration file, ``dialogue`` for a teaching turn, ``llm`` for a JSON
+    pointer into a model's answer (in ``detail``), ``generated`` for nodes that a
+    pass or tool made up.  The IR re-exports it as ``skillc.compiler.ir.Origin``.
+    """
+
+    source: str
+    line: int = 0
+    col: int = 0
+    end_line: int = 0
+    end_col: int = 0
+    kind: str = "source"
+    detail: str = ""
 
 
 class Severity(enum.Enum):
@@ -101,16 +123,53 @@ E_LEARN_VERIFY = _code("E059", _E, "the learned tree does not pick the decision 
 W_UNUSED_PARAMETER = _code("W101", _W, "a parameter is never used")
 W_INFERRED_LEAF = _code("W102", _W, "a leaf was not declared and its declaration was inferred")
 W_EMPTY_LIBRARY = _code("W103", _W, "the file defines no tree")
+# Effects (compiler/effects.py): errors under --strict.
+W_EFFECT_MAY_NOT_HOLD = _code("W201", _W, "a requirement may not hold where it is checked")
+W_EFFECT_ALWAYS_SKIPPED = _code("W202", _W, "a step's skip condition always holds: it does nothing")
 W_DEMO_NO_FINAL = _code(
     "W150", _W, "no episode ends with a final state: no episode skill is learned"
 )
 W_DEMO_CONFLICT = _code("W151", _W, "one state is demonstrated with different actions")
 W_MINIMIZER_GAVE_UP = _code("W152", _W, "the exact minimiser gave up; Espresso's cover is used")
+# Codes added by later phases go below, one commented section each.
+# Loading XML (E3xx): the runtime's tree loader (runtime/loader.py) checks a file against
+# BehaviorTree.CPP's load rules and the world's leaves.  Reading the XML itself reports
+# E001-E005 and E040/E041, like the importer.
+E_LOAD_MAIN = _code("E300", _E, "the tree to execute is missing or ambiguous")
+E_LOAD_STRUCTURE = _code("E301", _E, "the file breaks a rule of BehaviorTree.CPP's XML format")
+E_LOAD_INCLUDE = _code("E302", _E, "an <include> cannot be loaded")
+E_LOAD_MODEL = _code("E303", _E, "a <TreeNodesModel> entry is invalid")
+E_LOAD_UNKNOWN_NODE = _code("E304", _E, "no builtin node, world leaf or tree has this ID")
+E_LOAD_UNSUPPORTED = _code("E305", _E, "the executor does not implement this node or attribute")
+E_LOAD_CHILDREN = _code("E306", _E, "a node has the wrong number of children")
+E_LOAD_UNKNOWN_PORT = _code("E307", _E, "the node has no port of this name")
+E_LOAD_MISSING_PORT = _code("E308", _E, "a required port is not set")
+E_LOAD_PORT_VALUE = _code("E309", _E, "a port value cannot be converted to the port's type")
+E_LOAD_BLACKBOARD_TYPE = _code("E310", _E, "a blackboard entry is used with two types")
+E_LOAD_SUBTREE = _code("E311", _E, "a SubTree call is invalid")
+E_LOAD_RECURSION = _code("E312", _E, "trees call each other in a cycle")
+E_LOAD_WORLD = _code("E313", _E, "the world cannot make a leaf")
 
 
 def registry() -> Sequence[Code]:
     """Every diagnostic code, in code order."""
     return sorted(_REGISTRY.values(), key=lambda c: c.code)
+
+
+@dataclass(frozen=True, slots=True)
+class Message:
+    """A message text bound to its code: the constants of :mod:`skillc.compiler.messages`.
+
+    Templates use :meth:`str.format` fields; :meth:`format` fills them and keeps
+    the code, so a call site cannot pair a text with the wrong code.
+    """
+
+    code: Code
+    text: str
+
+    def format(self, *args: object, **kwargs: object) -> Message:
+        """This message with its ``{}`` fields filled."""
+        return Message(self.code, self.text.format(*args, **kwargs))
 
 
 @dataclass(frozen=True, slots=True)
@@ -151,6 +210,16 @@ class DiagnosticSink:
     ) -> None:
         """Record one diagnostic."""
         self.diagnostics.append(Diagnostic(code, message, origin, hint, tuple(notes)))
+
+    def report(
+        self,
+        message: Message,
+        origin: Origin | None,
+        hint: str | None = None,
+        notes: Iterable[tuple[str, Origin | None]] = (),
+    ) -> None:
+        """Record one diagnostic from a message constant (its code comes with it)."""
+        self.add(message.code, message.text, origin, hint, notes)
 
     @property
     def has_errors(self) -> bool:
@@ -242,3 +311,19 @@ def suggest(name: str, candidates: Iterable[str]) -> str | None:
         if name.lower() in lowered:
             close = [lowered[name.lower()]]
     return f"did you mean `{close[0]}`?" if close else None
+
+
+@dataclass
+class Outcome:
+    """What a phase run returns: its diagnostics (subclasses add what it produced)."""
+
+    sink: DiagnosticSink = field(default_factory=DiagnosticSink)
+
+    @property
+    def ok(self) -> bool:
+        """True when no error was reported."""
+        return not self.sink.has_errors
+
+    def render(self) -> str:
+        """The diagnostics as text (empty when there are none)."""
+        return self.sink.render()

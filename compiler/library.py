@@ -29,6 +29,8 @@ class Entry:
     aliases: tuple[str, ...]
     source: str
     line: int
+    contract: str | None = None
+    """``needs: …, ensures: …`` when actions have contracts (compiler/effects.py)."""
 
     def as_json(self) -> dict[str, Any]:
         """A JSON-ready dict."""
@@ -66,6 +68,7 @@ def library_index(scope: Scope) -> list[Entry]:
     for alias in scope.aliases.values():
         aliases.setdefault(scope.resolve_alias(alias.name), []).append(alias.name)
     entries = []
+    contracts = _contracts(scope)
     for leaf in scope.leaves.values():
         entries.append(
             Entry(
@@ -78,6 +81,7 @@ def library_index(scope: Scope) -> list[Entry]:
                 tuple(sorted(aliases.get(leaf.name, []))),
                 leaf.origin.source,
                 leaf.origin.line,
+                contracts.get(leaf.name) if leaf.requires is not None or leaf.effects else None,
             )
         )
     for defn in scope.definitions.values():
@@ -96,10 +100,20 @@ def library_index(scope: Scope) -> list[Entry]:
                 tuple(sorted(aliases.get(defn.name, []))),
                 defn.origin.source,
                 defn.origin.line,
+                contracts.get(defn.name),
             )
         )
     entries.sort(key=lambda e: (-e.level, _KIND_ORDER[e.kind], e.name))
     return entries
+
+
+def _contracts(scope: Scope) -> dict[str, str]:
+    """Each summarised leaf's and definition's ``needs: …, ensures: …``."""
+    if scope.effects is None or not scope.effects.tracked:
+        return {}
+    from .effects import contract_text
+
+    return {name: contract_text(s) for name, s in scope.effects.summaries.items()}
 
 
 _KIND_ORDER = {"task": 0, "skill": 1, "primitive": 2, "action": 3, "condition": 4}

@@ -2,8 +2,8 @@
 
 One pass collects every declaration into a :class:`Scope`; a second checks
 each definition: calls (arity, keywords, argument types), conditions,
-counts, names (with "did you mean" hints) and recursion (cycles found with
-networkx).  Every error that can be found is reported, not only the first.
+counts, names (with "did you mean" hints) and recursion (cycles named with
+networkx, imported only when there is one).  Every error that can be found is reported, not only the first.
 """
 
 from __future__ import annotations
@@ -11,54 +11,21 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
-
-import networkx as nx
+from typing import TYPE_CHECKING
 
 from . import ir
-from .diagnostics import (
-    E_ARITY,
-    E_BAD_COUNT,
-    E_DUPLICATE,
-    E_DUPLICATE_ARGUMENT,
-    E_EMPTY_BLOCK,
-    E_ENUM_MEMBER,
-    E_MISSING_DEFAULT,
-    E_NOT_CALLABLE,
-    E_NOT_CONDITION,
-    E_NOT_VALUE,
-    E_POSITIONAL_AFTER_KEYWORD,
-    E_RECURSION,
-    E_RESERVED,
-    E_TYPE,
-    E_UNDEFINED,
-    E_UNKNOWN_KEYWORD,
-    E_UNKNOWN_TYPE,
-    W_UNUSED_PARAMETER,
-    DiagnosticSink,
-    suggest,
-)
+from . import messages as msg
+from .btcpp.nodes import RESERVED_NODE_IDS
+from .diagnostics import DiagnosticSink, suggest
+from .keywords import KEYWORDS
 
-BTCPP_BUILTIN_IDS = frozenset(
-    """
-    Sequence SequenceWithMemory ReactiveSequence AsyncSequence Fallback ReactiveFallback
-    AsyncFallback Parallel ParallelAll IfThenElse WhileDoElse Switch2 Switch3 Switch4 Switch5
-    Switch6 TryCatch Inverter ForceSuccess ForceFailure KeepRunningUntilFailure Repeat
-    RetryUntilSuccessful Timeout Delay RunOnce Precondition SubTree LoopInt LoopBool LoopDouble
-    LoopString SkipUnlessUpdated WaitValueUpdate AlwaysSuccess AlwaysFailure Script
-    ScriptCondition SetBlackboard UnsetBlackboard Sleep WasEntryUpdated EntryUpdated
-    Action Condition Control Decorator BehaviorTree TreeNodesModel root Root
-    """.split()
-)
+if TYPE_CHECKING:  # networkx takes 0.1-0.4 s to import: only a cycle or `skillc lib` loads it
+    import networkx as nx
+
+    from .effects import Analysis
+
+BTCPP_BUILTIN_IDS = RESERVED_NODE_IDS
 """Node IDs and tags BehaviorTree.CPP 4.10 registers or reserves: user names must differ."""
-
-KEYWORDS = frozenset(
-    """
-    import enum object location condition action primitive skill task alias requires skip when
-    do check sequence memory fallback reactive parallel if else while until max retry repeat
-    timeout invert force success failure keep running set succeed fail and or not true false
-    """.split()
-)
-"""Words of the language: a declared name that is one of them could not be used everywhere."""
 
 RESERVED_PORTS = frozenset({"ID", "name"})
 """Attribute names BehaviorTree.CPP reserves on every node (ports must also start with a letter)."""
@@ -81,6 +48,8 @@ class Scope:
     leaves: dict[str, ir.LeafDecl] = field(default_factory=dict)
     definitions: dict[str, ir.Primitive | ir.Skill] = field(default_factory=dict)
     aliases: dict[str, ir.Alias] = field(default_factory=dict)
+    effects: Analysis | None = None
+    """Each definition's contract, when the effects analysis ran (compiler/effects.py)."""
 
     def all_names(self) -> set[str]:
         """Every declared top-level name."""
@@ -120,34 +89,31 @@ def build_scope(program: ir.Program, sink: DiagnosticSink) -> Scope:
         name = decl.name
         if name in first:
             prev = first[name]
-            sink.add(
-                E_DUPLICATE,
-                f"`{name}` is already defined",
+            sink.report(
+                msg.ALREADY_DEFINED.format(name=name),
                 decl.origin,
-                notes=[(f"`{name}` was first defined here", prev.origin)],
+                notes=[(msg.FIRST_DEFINED_HERE.format(name=name), prev.origin)],
             )
             continue
         first[name] = decl
+        # Symbols may be keywords: `object` is read as a name inside a call or an enum.
         if name in KEYWORDS and not isinstance(decl, ir.SymbolDecl):
-            sink.add(
-                E_RESERVED,
-                f"`{name}` is a keyword of the skill language and cannot be declared",
+            sink.report(
+                msg.RESERVED_KEYWORD.format(name=name),
                 decl.origin,
-                hint=f"rename it, e.g. `{name}_`",
+                hint=msg.HINT_RENAME.format(name=f"{name}_"),
             )
         if isinstance(decl, ir.EnumDecl) and name in ir.BUILTIN_TYPES:
-            sink.add(
-                E_RESERVED,
-                f"`{name}` is a built-in type",
+            sink.report(
+                msg.RESERVED_TYPE.format(name=name),
                 decl.origin,
-                hint=f"rename it, e.g. `{name}Kind`",
+                hint=msg.HINT_RENAME.format(name=f"{name}Kind"),
             )
         if isinstance(decl, ir.LeafDecl | ir.Primitive | ir.Skill) and name in BTCPP_BUILTIN_IDS:
-            sink.add(
-                E_RESERVED,
-                f"`{name}` is the name of a BehaviorTree.CPP built-in node",
+            sink.report(
+                msg.RESERVED_NODE.format(name=name),
                 decl.origin,
-                hint=f"rename it, e.g. `{name}_`",
+                hint=msg.HINT_RENAME.format(name=f"{name}_"),
             )
         if isinstance(decl, ir.EnumDecl):
             scope.enums[name] = decl
@@ -162,8 +128,11 @@ def build_scope(program: ir.Program, sink: DiagnosticSink) -> Scope:
     return scope
 
 
-def check_program(program: ir.Program, sink: DiagnosticSink) -> Scope:
-    """Check a whole program; diagnostics go to ``sink``. Returns the scope for later phases."""
+def check_program(program: ir.Program, sink: DiagnosticSink, *, effects: bool = True) -> Scope:
+    """Check a whole program; diagnostics go to ``sink``. Returns the scope for later phases.
+
+    ``effects``: also prove the actions' contracts (compiler/effects.py, W2xx warnings).
+    """
     scope = build_scope(program, sink)
     checker = _Checker(scope, sink)
     for alias in scope.aliases.values():
@@ -172,14 +141,22 @@ def check_program(program: ir.Program, sink: DiagnosticSink) -> Scope:
         checker.check_enum(enum)
     for leaf in scope.leaves.values():
         checker.check_params(leaf.params, leaf.name, warn_unused=False, used=set())
+        if leaf.requires is not None or leaf.effects:
+            checker.check_contract(leaf)
     for defn in scope.definitions.values():
         checker.check_definition(defn)
     check_recursion(scope, sink)
+    if effects and not sink.has_errors:
+        from .effects import analyse  # the analysis needs a checked program without cycles
+
+        scope.effects = analyse(scope, sink)
     return scope
 
 
 def call_graph(scope: Scope) -> nx.DiGraph:
     """Definitions and leaves as nodes; an edge from each definition to everything it calls."""
+    import networkx as nx
+
     graph = nx.DiGraph()
     for name in scope.leaves:
         graph.add_node(name)
@@ -210,13 +187,19 @@ def reachable(roots: Iterable[str], scope: Scope) -> set[str]:
 
 def check_recursion(scope: Scope, sink: DiagnosticSink) -> None:
     """Report every group of definitions that call each other in a cycle."""
+    callees = {
+        name: [t for c in ir.calls_of(defn) if (t := scope.resolve_alias(c.name)) in scope.definitions]
+        for name, defn in scope.definitions.items()
+    }
+    if not _has_cycle(callees):
+        return
+    import networkx as nx  # only to name the cycles: most programs have none
+
     graph = nx.DiGraph()
-    for name, defn in scope.definitions.items():
+    for name, targets in callees.items():
         graph.add_node(name)
-        for call in ir.calls_of(defn):
-            target = scope.resolve_alias(call.name)
-            if target in scope.definitions:
-                graph.add_edge(name, target)
+        for target in targets:
+            graph.add_edge(name, target)
     for component in sorted(nx.strongly_connected_components(graph), key=min):
         members = sorted(component)
         first = members[0]
@@ -225,12 +208,34 @@ def check_recursion(scope: Scope, sink: DiagnosticSink) -> None:
         cycle = nx.find_cycle(graph.subgraph(members), source=first)
         path = [edge[0] for edge in cycle] + [cycle[-1][1]]
         defn = scope.definitions[first]
-        sink.add(
-            E_RECURSION,
-            f"`{first}` calls itself: {' → '.join(path)}",
+        sink.report(
+            msg.RECURSION.format(name=first, path=" → ".join(path)),
             defn.origin,
-            hint="behavior trees cannot recurse; use `until`, `retry` or `repeat` to loop",
+            hint=msg.HINT_RECURSION,
         )
+
+
+def _has_cycle(callees: dict[str, list[str]]) -> bool:
+    """True when following calls from some definition leads back to it (iterative DFS)."""
+    done: set[str] = set()
+    for root in callees:
+        if root in done:
+            continue
+        on_path = {root}
+        stack = [(root, iter(callees[root]))]
+        while stack:
+            name, rest = stack[-1]
+            target = next(rest, None)
+            if target is None:
+                stack.pop()
+                on_path.discard(name)
+                done.add(name)
+            elif target in on_path:
+                return True
+            elif target not in done:
+                on_path.add(target)
+                stack.append((target, iter(callees[target])))
+    return False
 
 
 # --------------------------------------------------------------------------- types of values
@@ -273,17 +278,14 @@ class _Checker:
     def check_alias(self, alias: ir.Alias) -> None:
         target = self.scope.resolve_alias(alias.name)
         if target in self.scope.aliases:
-            self.sink.add(E_UNDEFINED, f"alias `{alias.name}` refers to itself", alias.origin)
+            self.sink.report(msg.ALIAS_OF_ITSELF.format(alias=alias.name), alias.origin)
         elif target in self.scope.symbols or target in self.scope.enums:
-            self.sink.add(
-                E_NOT_CALLABLE,
-                f"alias `{alias.name}` refers to `{target}`, which is not a skill or a leaf",
-                alias.origin,
+            self.sink.report(
+                msg.ALIAS_OF_NON_CALLABLE.format(alias=alias.name, target=target), alias.origin
             )
         elif target not in self.scope.leaves and target not in self.scope.definitions:
-            self.sink.add(
-                E_UNDEFINED,
-                f"alias `{alias.name}` refers to `{target}`, which is not defined",
+            self.sink.report(
+                msg.ALIAS_OF_UNDEFINED.format(alias=alias.name, target=target),
                 alias.origin,
                 hint=suggest(target, self.scope.callable_names()),
             )
@@ -292,12 +294,12 @@ class _Checker:
         seen: set[str] = set()
         for member in enum.members:
             if member in seen:
-                self.sink.add(
-                    E_DUPLICATE, f"enum `{enum.name}` lists `{member}` twice", enum.origin
+                self.sink.report(
+                    msg.DUPLICATE_MEMBER.format(enum=enum.name, member=member), enum.origin
                 )
             seen.add(member)
         if not enum.members:
-            self.sink.add(E_EMPTY_BLOCK, f"enum `{enum.name}` has no members", enum.origin)
+            self.sink.report(msg.ENUM_WITHOUT_MEMBERS.format(enum=enum.name), enum.origin)
 
     def check_params(
         self, params: Iterable[ir.Param], owner: str, *, warn_unused: bool, used: set[str]
@@ -306,27 +308,26 @@ class _Checker:
         seen_default = False
         for param in params:
             if param.name in types:
-                self.sink.add(
-                    E_DUPLICATE, f"`{owner}` has two parameters named `{param.name}`", param.origin
+                self.sink.report(
+                    msg.DUPLICATE_PARAMETER.format(owner=owner, param=param.name), param.origin
                 )
                 continue
             if param.name in RESERVED_PORTS or param.name.startswith("_"):
-                self.sink.add(
-                    E_RESERVED,
-                    f"`{param.name}` cannot name a parameter: BehaviorTree.CPP reserves it"
-                    if param.name in RESERVED_PORTS
-                    else f"`{param.name}` cannot name a parameter: ports must start with a letter",
+                reserved = msg.RESERVED_PORT
+                if param.name not in RESERVED_PORTS:
+                    reserved = msg.PORT_NOT_A_LETTER
+                self.sink.report(
+                    reserved.format(name=param.name),
                     param.origin,
-                    hint=f"rename it, e.g. `{param.name.strip('_') or 'p'}_value`",
+                    hint=msg.HINT_RENAME.format(name=f"{param.name.strip('_') or 'p'}_value"),
                 )
             type_name = param.type.name
             if type_name not in self.type_names:
-                self.sink.add(
-                    E_UNKNOWN_TYPE,
-                    f"unknown type `{type_name}`",
+                self.sink.report(
+                    msg.UNDEFINED_TYPE.format(name=type_name),
                     param.type.origin,
                     hint=suggest(type_name, self.type_names)
-                    or f"types are {', '.join(ir.BUILTIN_TYPES)} and declared enums",
+                    or msg.HINT_TYPES.format(types=", ".join(ir.BUILTIN_TYPES)),
                 )
             types[param.name] = type_name
             if param.default is not None:
@@ -334,21 +335,29 @@ class _Checker:
                 if type_name in self.type_names:
                     # Defaults are evaluated where the skill is called: parameters are not in scope.
                     saved, self.locals = self.locals, {}
-                    self.check_value(param.default, type_name, f"default of `{param.name}`", {})
+                    what = msg.WHAT_DEFAULT.format(param=param.name)
+                    self.check_value(param.default, type_name, what)
                     self.locals = saved
             elif seen_default:
-                self.sink.add(
-                    E_MISSING_DEFAULT,
-                    f"parameter `{param.name}` has no default but follows one that has",
-                    param.origin,
-                )
+                self.sink.report(msg.MISSING_DEFAULT.format(param=param.name), param.origin)
             if warn_unused and param.name not in used:
-                self.sink.add(
-                    W_UNUSED_PARAMETER,
-                    f"parameter `{param.name}` of `{owner}` is never used",
-                    param.origin,
+                self.sink.report(
+                    msg.UNUSED_PARAMETER.format(param=param.name, owner=owner), param.origin
                 )
         return types
+
+    def check_contract(self, leaf: ir.LeafDecl) -> None:
+        """An action's `requires`, `ensures` and `clears`: conditions on its parameters."""
+        self.locals = {p.name: p.type.name for p in leaf.params}
+        # `*` stands for any value of the parameter it is given for
+        self.locals[ir.WILDCARD] = UNKNOWN_TYPE
+        self.parameters = frozenset(self.locals)
+        self.used = set()
+        self.context = leaf.name
+        if leaf.requires is not None:
+            self.check_cond(leaf.requires)
+        for effect in leaf.effects:
+            self.check_condition_call(effect.atom)
 
     def check_definition(self, defn: ir.Primitive | ir.Skill) -> None:
         self.locals = {p.name: p.type.name for p in defn.params}
@@ -361,22 +370,20 @@ class _Checker:
             if defn.skip_when is not None:
                 self.check_cond(defn.skip_when)
             if defn.do is None:
-                self.sink.add(
-                    E_EMPTY_BLOCK,
-                    f"primitive `{defn.name}` has no `do` clause",
+                self.sink.report(
+                    msg.PRIMITIVE_WITHOUT_DO.format(name=defn.name),
                     defn.origin,
-                    hint="a primitive runs one action: add `do action(...)`",
+                    hint=msg.HINT_PRIMITIVE_WITHOUT_DO,
                 )
             else:
                 self.check_call(defn.do)
         else:
             if not defn.body:
                 what = "task" if defn.is_task else "skill"
-                self.sink.add(
-                    E_EMPTY_BLOCK,
-                    f"{what} `{defn.name}` has no statements",
+                self.sink.report(
+                    msg.DEFINITION_WITHOUT_STATEMENTS.format(what=what, name=defn.name),
                     defn.origin,
-                    hint="add a statement, or `succeed` for a skill that does nothing yet",
+                    hint=msg.HINT_DEFINITION_WITHOUT_STATEMENTS,
                 )
             self.check_body(defn.body)
         self.check_params(defn.params, defn.name, warn_unused=True, used=self.used)
@@ -407,11 +414,10 @@ class _Checker:
             self.check_cond(cond)
         for inner in ir.body_of(stmt):
             if not inner:
-                self.sink.add(
-                    E_EMPTY_BLOCK,
-                    "this block has no statements",
+                self.sink.report(
+                    msg.BLOCK_WITHOUT_STATEMENTS,
                     stmt.origin,
-                    hint="add a statement, or `succeed`",
+                    hint=msg.HINT_BLOCK_WITHOUT_STATEMENTS,
                 )
             self.check_body(inner)
         self.check_counts(stmt)
@@ -420,30 +426,24 @@ class _Checker:
         for label in ("attempts", "cycles", "msec", "max", "success", "failure"):
             value = getattr(stmt, label, None)
             if isinstance(value, int) and not INT_MIN <= value <= INT_MAX:
-                self.sink.add(E_BAD_COUNT, f"{value} does not fit in a 32-bit integer", stmt.origin)
+                self.sink.report(msg.COUNT_OUT_OF_RANGE.format(value=value), stmt.origin)
                 return
         if isinstance(stmt, ir.Retry) and not (stmt.attempts >= 1 or stmt.attempts == -1):
-            self.sink.add(
-                E_BAD_COUNT,
-                f"retry({stmt.attempts}) must try at least once",
+            self.sink.report(
+                msg.RETRY_COUNT.format(count=stmt.attempts),
                 stmt.origin,
-                hint="use a positive number, or -1 to retry forever",
+                hint=msg.HINT_RETRY_COUNT,
             )
         elif isinstance(stmt, ir.Repeat) and not (stmt.cycles >= 0 or stmt.cycles == -1):
-            self.sink.add(
-                E_BAD_COUNT,
-                f"repeat({stmt.cycles}) is not a number of cycles",
+            self.sink.report(
+                msg.REPEAT_COUNT.format(count=stmt.cycles),
                 stmt.origin,
-                hint="use 0 or more, or -1 to repeat forever",
+                hint=msg.HINT_REPEAT_COUNT,
             )
         elif isinstance(stmt, ir.Timeout) and stmt.msec <= 0:
-            self.sink.add(
-                E_BAD_COUNT,
-                f"timeout({stmt.msec}) must be a positive number of milliseconds",
-                stmt.origin,
-            )
+            self.sink.report(msg.TIMEOUT_MSEC.format(msec=stmt.msec), stmt.origin)
         elif isinstance(stmt, ir.Until) and stmt.max is not None and stmt.max < 1:
-            self.sink.add(E_BAD_COUNT, "`until … max N` needs N of at least 1", stmt.origin)
+            self.sink.report(msg.UNTIL_MAX, stmt.origin)
         elif isinstance(stmt, ir.Parallel):
             n = len(stmt.body)
             for label, value in (("success", stmt.success), ("failure", stmt.failure)):
@@ -451,12 +451,12 @@ class _Checker:
                     continue
                 effective = value if value >= 0 else n + value + 1
                 if value == 0 or not 1 <= effective <= n:
-                    self.sink.add(
-                        E_BAD_COUNT,
-                        f"parallel {label}={value} is impossible with {n} "
-                        f"statement{'s' if n != 1 else ''}",
+                    self.sink.report(
+                        msg.PARALLEL_THRESHOLD.format(
+                            label=label, value=value, count=_count(n, "statement")
+                        ),
                         stmt.origin,
-                        hint=f"use 1..{n}, or a negative count from the end (-1 = all)",
+                        hint=msg.HINT_PARALLEL_THRESHOLD.format(n=n),
                     )
 
     def check_set_of_typed_key(self, stmt: ir.Set, known: str) -> None:
@@ -472,26 +472,26 @@ class _Checker:
             if accepts(actual, known):
                 self.locals[stmt.key] = actual
                 return
-        self.check_value(stmt.value, known, self.key_words(stmt.key), {})
+        self.check_value(stmt.value, known, self.key_words(stmt.key))
 
     def key_words(self, key: str) -> str:
         """How a message names the key of a `set`: "the parameter `k`" or "the key `k`"."""
-        return f"the parameter `{key}`" if key in self.parameters else f"the key `{key}`"
+        words = msg.WHAT_PARAMETER_KEY if key in self.parameters else msg.WHAT_LOCAL_KEY
+        return words.format(key=key)
 
     def check_shared_member_set(self, stmt: ir.Set, owners: list[str]) -> None:
         """``set key = m`` where ``m`` is a member of several enums: the key's type decides."""
         assert isinstance(stmt.value, ir.Name)
         known = self.locals.get(stmt.key)
         if known is not None:
-            self.check_value(stmt.value, known, self.key_words(stmt.key), {})
+            self.check_value(stmt.value, known, self.key_words(stmt.key))
             return
-        self.sink.add(
-            E_TYPE,
-            f"`{stmt.value.id}` is a member of {_owners_text(owners)}: "
-            f"the type of `{stmt.key}` is ambiguous",
+        self.sink.report(
+            msg.SHARED_MEMBER_SET.format(
+                member=stmt.value.id, owners=_owners_text(owners), key=stmt.key
+            ),
             stmt.value.origin,
-            hint="a member shared by several enums takes the type of the parameter it is "
-            f"passed to: pass `{stmt.value.id}` directly",
+            hint=msg.HINT_SHARED_MEMBER_SET.format(member=stmt.value.id),
         )
         self.locals[stmt.key] = UNKNOWN_TYPE
 
@@ -514,22 +514,20 @@ class _Checker:
             return
         if not (isinstance(callee, ir.LeafDecl) and callee.kind == "condition"):
             kind = _kind_word(callee)
-            self.sink.add(
-                E_NOT_CONDITION,
-                f"`{call.name}` is {kind}, not a condition",
+            self.sink.report(
+                msg.NOT_A_CONDITION.format(name=call.name, kind=kind),
                 call.origin,
-                hint="only declared conditions can be tested; run it as a statement instead",
+                hint=msg.HINT_NOT_A_CONDITION,
             )
         self.check_arguments(call, callee)
 
     # ---- calls
     def report_undefined_callee(self, call: ir.Call) -> None:
         if call.name in self.scope.symbols or call.name in self.scope.enums:
-            self.sink.add(E_NOT_CALLABLE, f"`{call.name}` is not a skill or a leaf", call.origin)
+            self.sink.report(msg.NOT_CALLABLE.format(name=call.name), call.origin)
             return
-        self.sink.add(
-            E_UNDEFINED,
-            f"`{call.name}` is not defined",
+        self.sink.report(
+            msg.NOT_DEFINED.format(name=call.name),
             call.origin,
             hint=suggest(call.name, self.scope.callable_names()),
         )
@@ -553,19 +551,16 @@ class _Checker:
         for arg in call.args:
             if arg.keyword is None:
                 if seen_keyword:
-                    self.sink.add(
-                        E_POSITIONAL_AFTER_KEYWORD,
-                        "a positional argument cannot follow a keyword argument",
-                        arg.origin,
-                    )
+                    self.sink.report(msg.POSITIONAL_AFTER_KEYWORD, arg.origin)
                     self.value_type(arg.value)
                     continue
                 if positional >= len(params):
-                    self.sink.add(
-                        E_ARITY,
-                        f"`{call.name}` takes {_count(len(params), 'argument')}, "
-                        f"but {sum(1 for a in call.args if a.keyword is None)} "
-                        "positional were given",
+                    self.sink.report(
+                        msg.TOO_MANY_POSITIONAL.format(
+                            name=call.name,
+                            count=_count(len(params), "argument"),
+                            given=sum(1 for a in call.args if a.keyword is None),
+                        ),
                         arg.origin,
                         hint=_signature_hint(callee),
                     )
@@ -577,9 +572,8 @@ class _Checker:
                 seen_keyword = True
                 param_or_none = by_name.get(arg.keyword)
                 if param_or_none is None:
-                    self.sink.add(
-                        E_UNKNOWN_KEYWORD,
-                        f"`{call.name}` has no parameter `{arg.keyword}`",
+                    self.sink.report(
+                        msg.NO_SUCH_PARAMETER.format(name=call.name, keyword=arg.keyword),
                         arg.origin,
                         hint=suggest(arg.keyword, by_name) or _signature_hint(callee),
                     )
@@ -587,20 +581,17 @@ class _Checker:
                     continue
                 param = param_or_none
             if param.name in given:
-                self.sink.add(
-                    E_DUPLICATE_ARGUMENT,
-                    f"`{param.name}` is given twice in the call of `{call.name}`",
-                    arg.origin,
+                self.sink.report(
+                    msg.ARGUMENT_TWICE.format(param=param.name, name=call.name), arg.origin
                 )
                 continue
             given[param.name] = arg
-            self.check_value(arg.value, param.type.name, f"`{param.name}`", {})
+            self.check_value(arg.value, param.type.name, msg.WHAT_ARGUMENT.format(param=param.name))
         missing = [p.name for p in params if p.default is None and p.name not in given]
         if missing:
             names = ", ".join(f"`{m}`" for m in missing)
-            self.sink.add(
-                E_ARITY,
-                f"the call of `{call.name}` is missing {names}",
+            self.sink.report(
+                msg.MISSING_ARGUMENTS.format(name=call.name, names=names),
                 call.origin,
                 hint=_signature_hint(callee),
             )
@@ -621,15 +612,14 @@ class _Checker:
         if isinstance(value, ir.Literal):
             v = value.value
             if type(v) is int and not INT_MIN <= v <= INT_MAX:
-                self.sink.add(
-                    E_BAD_COUNT,
-                    f"{v} does not fit in a 32-bit Int",
+                self.sink.report(
+                    msg.INT_OUT_OF_RANGE.format(value=v),
                     value.origin,
-                    hint=f"Int values lie in {INT_MIN}..{INT_MAX}; write a Float (e.g. `{v}.0`) for larger numbers",
+                    hint=msg.HINT_INT_RANGE.format(low=INT_MIN, high=INT_MAX, value=v),
                 )
                 return None
             if isinstance(v, float) and not math.isfinite(v):
-                self.sink.add(E_BAD_COUNT, "the number is too large to represent", value.origin)
+                self.sink.report(msg.NUMBER_TOO_LARGE, value.origin)
                 return None
             return literal_type(v)
         name = value.id
@@ -645,48 +635,46 @@ class _Checker:
         if owners:
             return None  # shared by several enums: check_value and `set` report it
         if name in self.scope.callable_names() or name in self.scope.enums:
-            self.sink.add(
-                E_NOT_VALUE,
-                f"`{name}` is {_kind_word_for(self.scope, name)}, not a value",
+            self.sink.report(
+                msg.NOT_A_VALUE.format(name=name, kind=_kind_word_for(self.scope, name)),
                 value.origin,
             )
             return None
         candidates = {*self.locals, *self.scope.symbols}
         for enum in self.scope.enums.values():
             candidates.update(enum.members)
-        self.sink.add(
-            E_UNDEFINED,
-            f"`{name}` is not defined",
+        self.sink.report(
+            msg.NOT_DEFINED.format(name=name),
             value.origin,
-            hint=suggest(name, candidates)
-            or "world symbols are declared with `object` or `location`",
+            hint=suggest(name, candidates) or msg.HINT_WORLD_SYMBOLS,
         )
         return None
 
-    def check_value(
-        self, value: ir.Value, expected: str, what: str, _cache: dict[str, str]
-    ) -> None:
+    def check_value(self, value: ir.Value, expected: str, what: str) -> None:
+        """Report ``value`` unless it fits ``expected``; ``what`` names the slot in messages."""
         enum = self.scope.enums.get(expected)
         if enum is not None and isinstance(value, ir.Name) and value.id not in self.locals:
             if value.id in enum.members:
                 return
             if value.id not in self.scope.symbols:
-                self.sink.add(
-                    E_ENUM_MEMBER,
-                    f"`{value.id}` is not a member of `{expected}`",
+                self.sink.report(
+                    msg.NOT_A_MEMBER.format(member=value.id, enum=expected),
                     value.origin,
                     hint=suggest(value.id, enum.members)
-                    or f"`{expected}` is one of {', '.join(enum.members)}",
+                    or msg.HINT_MEMBERS.format(enum=expected, members=", ".join(enum.members)),
                 )
                 return
         owners = self.shared_member_owners(value)
         if owners:
             # Only an expected enum picks one of the enums sharing the name (above).
             assert isinstance(value, ir.Name)
-            self.sink.add(
-                E_TYPE,
-                f"{what} expects {_article(expected)}, but `{value.id}` is a member of "
-                f"{_owners_text(owners)}",
+            self.sink.report(
+                msg.SHARED_MEMBER_PASSED.format(
+                    what=what,
+                    expected=_article(expected),
+                    member=value.id,
+                    owners=_owners_text(owners),
+                ),
                 value.origin,
                 hint=_member_hint(value.id, expected),
             )
@@ -699,18 +687,19 @@ class _Checker:
             hint = None
             if expected in ("Object", "Location") and actual == "String":
                 text = value.value if isinstance(value, ir.Literal) else ""
-                hint = f'world symbols are bare names: write `{text}`, not `"{text}"`'
+                hint = msg.HINT_QUOTED_SYMBOL.format(text=text)
             elif expected == "Object" and actual == "Location":
-                hint = "a location cannot be picked up; pass an `object`"
+                hint = msg.HINT_LOCATION_FOR_OBJECT
             elif (
                 isinstance(value, ir.Name)
                 and value.id not in self.locals
                 and actual in self.scope.enums
             ):
                 hint = _member_hint(value.id, expected)
-            self.sink.add(
-                E_TYPE,
-                f"{what} expects {_article(expected)}, but `{shown}` is {_article(actual)}",
+            self.sink.report(
+                msg.WRONG_TYPE.format(
+                    what=what, expected=_article(expected), shown=shown, actual=_article(actual)
+                ),
                 value.origin,
                 hint=hint,
             )
@@ -719,13 +708,13 @@ class _Checker:
 def _owners_text(owners: list[str]) -> str:
     """The enums that share a member, as the message names them: "the enums `A` and `B`"."""
     names = [f"`{o}`" for o in owners]
-    return f"the enums {', '.join(names[:-1])} and {names[-1]}"
+    return msg.OWNERS.format(names=", ".join(names[:-1]), last=names[-1])
 
 
 def _member_hint(member: str, expected: str) -> str | None:
     """The hint for an enum member passed where a built-in type is expected."""
     if expected == "String":
-        return f'strings are quoted: write `"{member}"`, not `{member}`'
+        return msg.HINT_UNQUOTED_STRING.format(member=member)
     return None
 
 
@@ -777,4 +766,23 @@ def signature(callee: Callee) -> str:
 
 
 def _signature_hint(callee: Callee) -> str:
-    return f"the signature is `{signature(callee)}`"
+    return msg.HINT_SIGNATURE.format(signature=signature(callee))
+
+
+def bind_arguments(
+    call: ir.Call, params: tuple[ir.Param, ...]
+) -> list[tuple[ir.Param, ir.Value | None]]:
+    """(parameter, value) pairs in parameter order, defaults filled in.
+
+    The call is assumed checked (no unknown keyword, no parameter given twice);
+    a parameter neither given nor defaulted pairs with None.  The XML back end
+    and the passes bind arguments through this one function.
+    """
+    given: dict[str, ir.Value] = {}
+    positional = [a for a in call.args if a.keyword is None]
+    for param, arg in zip(params, positional, strict=False):
+        given[param.name] = arg.value
+    for arg in call.args:
+        if arg.keyword is not None:
+            given[arg.keyword] = arg.value
+    return [(p, given.get(p.name, p.default)) for p in params]

@@ -15,7 +15,7 @@ See ``docs/runtime.md``.
 
 from __future__ import annotations
 
-from .errors import LoadError, LoadMessage, TreeError
+from .errors import LoadError, TreeError
 from .executor import DEFAULT_MAX_TICKS, RunResult, run
 from .loader import Document, build_tree, check_document, load_tree, parse_file, parse_string
 from .status import Status
@@ -30,7 +30,6 @@ __all__ = [
     "GoalReport",
     "LeafSpec",
     "LoadError",
-    "LoadMessage",
     "RunResult",
     "Status",
     "Tree",

@@ -1,35 +1,31 @@
-"""Errors raised by the runtime: load errors (with XML line numbers) and tick-time errors."""
+"""Errors raised by the runtime: load errors (diagnostics with codes and positions) and tick-time errors."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Iterable, Mapping
 
-
-@dataclass(frozen=True, slots=True)
-class LoadMessage:
-    """One problem found while loading a tree file."""
-
-    line: int
-    message: str
-    file: str = "<string>"
-
-    def render(self) -> str:
-        """``file:line: error: message``, the format every tool of skillc prints."""
-        if self.line:
-            return f"{self.file}:{self.line}: error: {self.message}"
-        return f"{self.file}: error: {self.message}"
+from ..compiler.diagnostics import Diagnostic, DiagnosticSink
 
 
 class LoadError(Exception):
-    """A tree file could not be loaded; ``messages`` lists every problem found."""
+    """A tree file could not be loaded; ``diagnostics`` lists every problem found.
 
-    def __init__(self, messages: list[LoadMessage]) -> None:
-        self.messages = sorted(messages, key=lambda m: (m.file, m.line, m.message))
+    Each is a compiler :class:`~skillc.compiler.diagnostics.Diagnostic` (code
+    ``E3xx`` for a load rule, ``E0xx`` for unreadable XML) with a line and
+    column; :meth:`render` prints them as ``skillc check`` does: ``file:line:col:
+    error[E304]: message``, the source line, a caret and a hint.
+    """
+
+    def __init__(
+        self, diagnostics: Iterable[Diagnostic], sources: Mapping[str, str] | None = None
+    ) -> None:
+        self.sink = DiagnosticSink(list(diagnostics), dict(sources or {}))
+        self.diagnostics = self.sink.sorted()
         super().__init__(self.render())
 
     def render(self) -> str:
-        """All messages, one per line."""
-        return "\n".join(m.render() for m in self.messages)
+        """Every diagnostic with its source line and caret, then the count line."""
+        return self.sink.render().rstrip("\n")
 
 
 class TreeError(Exception):

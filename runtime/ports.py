@@ -28,26 +28,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-ANY_TYPE = "AnyTypeAllowed"
-
-_KINDS: dict[str, str] = {}
-for _t in ("std::string", "string", "std::string_view", "String", "BT::StringView", "StringView"):
-    _KINDS[_t] = "str"
-for _t in (
-    "int", "long", "long long", "short", "int8_t", "int16_t", "int32_t", "int64_t",
-    "std::int32_t", "std::int64_t", "long int", "Int",
-):
-    _KINDS[_t] = "int"
-for _t in (
-    "unsigned", "unsigned int", "unsigned long", "unsigned long long", "unsigned short",
-    "size_t", "std::size_t", "uint8_t", "uint16_t", "uint32_t", "uint64_t",
-    "std::uint32_t", "std::uint64_t", "long unsigned int",
-):
-    _KINDS[_t] = "uint"
-for _t in ("double", "float", "Float"):
-    _KINDS[_t] = "float"
-for _t in ("bool", "Bool"):
-    _KINDS[_t] = "bool"
+from ..compiler.btcpp.nodes import ANY_TYPE as ANY_TYPE  # re-exported for the loader
+from ..compiler.btcpp.nodes import type_kind
 
 _INT_RE = re.compile(r"[+-]?[0-9]+\Z")
 _FLOAT_RE = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z")
@@ -59,9 +41,7 @@ _PORT_NAME_RE = re.compile(r"[A-Za-z][^\s<>&\"'/\\:*?|.{}=@]*\Z")
 
 def kind_of(type_name: str | None) -> str:
     """The conversion kind (``str int uint float bool any``) of a BT.CPP type string."""
-    if not type_name:
-        return "any"
-    return _KINDS.get(type_name.strip(), "any")
+    return type_kind(type_name)
 
 
 def is_valid_port_name(name: str) -> bool:

@@ -18,3 +18,9 @@ def pytest_addoption(parser: pytest.Parser) -> None:
 def update_goldens(request: pytest.FixtureRequest) -> bool:
     """True when the run should rewrite golden files."""
     return bool(request.config.getoption("--update-goldens"))
+
+
+@pytest.fixture(autouse=True)
+def _no_user_include_path(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Tests see only the include path they set: a developer's SKILLC_PATH must not leak in."""
+    monkeypatch.delenv("SKILLC_PATH", raising=False)

@@ -374,12 +374,17 @@ def _violations_or_error(text: str) -> list[str] | None:
     return load_rule_violations(result.xml)
 
 
-def test_if_without_else_lowers_to_two_children() -> None:
-    result = api.compile_text("condition c()\naction a()\ntask t { if c() { a() } }\n")
+@pytest.mark.parametrize(("orelse", "children"), [
+    ("", ["c", "a", "AlwaysSuccess"]),  # a missing `else` succeeds
+    (" else { fail }", ["c", "a"]),  # BT.CPP's two-child form: condition false → FAILURE
+    (" else { succeed }", ["c", "a", "AlwaysSuccess"]),
+])
+def test_if_else_lowering(orelse: str, children: list[str]) -> None:
+    result = api.compile_text(f"condition c()\naction a()\ntask t {{ if c() {{ a() }}{orelse} }}\n")
     assert result.ok and result.xml is not None
     tree = etree.fromstring(result.xml.encode("utf-8"))
     ite = tree.find(".//IfThenElse")
-    assert ite is not None and [c.tag for c in ite] == ["c", "a"]
+    assert ite is not None and [c.tag for c in ite] == children
 
 
 def test_parameter_named_id_is_rejected_or_valid() -> None:

@@ -9,9 +9,8 @@ from pathlib import Path
 import click
 import pytest
 from click.testing import CliRunner, Result
-from skillc.compiler import cli as cli_module
 from skillc.compiler import fileio
-from skillc.compiler.cli import cli
+from skillc.compiler.apps.cli import cli
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted((ROOT / "examples").glob("*.skill"))
@@ -301,6 +300,43 @@ def test_fmt_several_files(tmp_path: Path) -> None:
     assert "bad.skill: not formatted" in result.stderr and "good.skill" not in result.stderr
 
 
+def test_fmt_diff_shows_a_unified_diff(tmp_path: Path) -> None:
+    path = write(tmp_path, "u.skill", UNFORMATTED)
+    result = run("fmt", "--diff", path)
+    assert result.exit_code == 1
+    assert result.stdout.splitlines()[:3] == [f"--- {path}", f"+++ {path}", "@@ -1,3 +1,6 @@"]
+    assert "-task only {   a() ; a()" in result.stdout and "+    a()" in result.stdout
+    assert path.read_text(encoding="utf-8") == UNFORMATTED  # --diff writes nothing
+
+
+def test_fmt_diff_applies_as_a_patch(tmp_path: Path) -> None:
+    import difflib
+
+    text = "action a()\ntask only {  a()\n}"  # no final newline either
+    path = write(tmp_path, "u.skill", text)
+    diff = run("fmt", "--diff", path).stdout
+    formatted = run("fmt", path).stdout
+    assert "\\ No newline at end of file" in diff
+    # the diff's + and context lines give the formatted text back
+    kept = [line[1:] for line in diff.splitlines(keepends=True)[3:]
+            if line[:1] in " +" and not line.startswith("\\")]
+    assert "".join(kept) == formatted
+    assert list(difflib.unified_diff(text.splitlines(True), formatted.splitlines(True)))
+
+
+def test_fmt_diff_of_formatted_files_is_empty(tmp_path: Path) -> None:
+    path = write(tmp_path, "f.skill", run("fmt", write(tmp_path, "u.skill", UNFORMATTED)).stdout)
+    result = run("fmt", "--diff", "--check", path)
+    assert result.exit_code == 0 and result.stdout == "" and result.stderr == ""
+
+
+def test_fmt_diff_and_write_exclude_each_other(tmp_path: Path) -> None:
+    path = write(tmp_path, "u.skill", UNFORMATTED)
+    result = run("fmt", "--diff", "-w", path)
+    assert result.exit_code == 2 and "--diff and --write exclude each other" in result.stderr
+    assert path.read_text(encoding="utf-8") == UNFORMATTED
+
+
 # --------------------------------------------------------------------------- lib
 
 
@@ -387,3 +423,147 @@ def test_fmt_check_passes(source: Path) -> None:
 def test_stdlib_checks_clean(source: Path) -> None:
     result = run("check", source)
     assert result.exit_code == 0 and result.stderr == ""
+
+
+# --------------------------------------------------------------------------- lazy commands, startup
+
+
+def test_every_application_command_is_listed_with_its_own_short_help() -> None:
+    # `skillc --help` lists these from cli.APPLICATIONS without importing them: the text
+    # there must be the command's own, and the command must exist where it says.
+    from skillc.compiler.apps.cli import APPLICATIONS
+
+    ctx = click.Context(cli)
+    for name, (_, _, short_help) in APPLICATIONS.items():
+        command = cli.get_command(ctx, name)
+        assert command is not None, name
+        assert command.get_short_help_str(limit=1000) == short_help, name
+
+
+def test_help_lists_every_command() -> None:
+    result = run("--help")
+    assert result.exit_code == 0
+    listed = result.stdout.split("Commands:")[1]
+    for name in ("check", "compile", "fmt", "decompile", "lib", "run", "learn", "demo",
+                 "teach", "nlu", "eval"):
+        assert f"\n  {name} " in listed, name
+
+
+def test_startup_imports_only_what_the_command_needs(tmp_path: Path) -> None:
+    # What makes `skillc --help`/`check`/`compile` start fast (benchmarks/bench_startup.py
+    # measures the time): none of them imports networkx, the runtime or an application
+    # module, and --help not even the compiler.
+    import subprocess
+    import sys
+
+    path = write(tmp_path, "ok.skill", ONE_TASK)
+    code = (
+        "import sys\n"
+        "from skillc.compiler.apps.cli import main\n"
+        "sys.argv = ['skillc', *sys.argv[1:]]\n"
+        "try:\n    main()\n"
+        "except SystemExit:\n    pass\n"
+        "names = ('networkx', 'skillc.runtime', 'skillc.compiler.api', 'lxml',\n"
+        "         'skillc.compiler.apps.run', 'skillc.compiler.apps.teach',\n"
+        "         'skillc.compiler.passes.manager')\n"
+        "sys.stderr.write(' '.join(n for n in names if n in sys.modules))\n"
+    )
+
+    def loaded(*args: str | Path) -> set[str]:
+        proc = subprocess.run([sys.executable, "-c", code, *map(str, args)],
+                              capture_output=True, text=True, timeout=120)
+        return set(proc.stderr.split())
+
+    assert loaded("--help") == set()
+    assert loaded("check", path) == {"skillc.compiler.api"}
+    assert loaded("fmt", path) == set()
+    assert loaded("compile", path) == {"skillc.compiler.api", "lxml"}
+
+
+def test_a_long_check_shows_a_status_line_on_a_terminal_only() -> None:
+    import io
+    import time
+
+    from skillc.compiler.apps.progress import Status
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    terminal, pipe = Terminal(), io.StringIO()
+    with Status("checking big.skill (5.2 MB)", delay=0.0, interval=0.01, stream=terminal):
+        time.sleep(0.2)
+    with Status("checking big.skill", delay=0.0, interval=0.01, stream=pipe):
+        time.sleep(0.05)
+    assert "\r\x1b[Kchecking big.skill (5.2 MB)… 0 s" in terminal.getvalue()
+    assert terminal.getvalue().endswith("\r\x1b[K")  # erased at the end
+    assert pipe.getvalue() == ""
+    quick = Terminal()
+    with Status("checking small.skill", stream=quick):  # done before the 1 s delay
+        pass
+    assert quick.getvalue() == ""
+
+
+def test_the_parser_cache_gives_the_same_parser(tmp_path: Path,
+                                                monkeypatch: pytest.MonkeyPatch) -> None:
+    from skillc.compiler.frontends import lark_cache
+    from skillc.compiler.keywords import grammar_text
+
+    monkeypatch.setenv("SKILLC_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.delenv("SKILLC_NO_CACHE", raising=False)
+    text = "action a()\ntask t {\n    a()\n}\n"
+    built = lark_cache.build_lark(grammar_text(), lexer="contextual")
+    (cached_file,) = (tmp_path / "cache").iterdir()
+    assert oct((tmp_path / "cache").stat().st_mode & 0o777) == "0o700"
+    loaded = lark_cache.build_lark(grammar_text(), lexer="contextual")
+    assert loaded is not built
+    assert loaded.parse(text) == built.parse(text)
+    assert [t.name for t in loaded.terminals] == [t.name for t in built.terminals]
+    # a damaged file is never unpickled: the parser is built again (and the file mended)
+    cached_file.write_bytes(cached_file.read_bytes()[:-10])
+    assert lark_cache.build_lark(grammar_text(), lexer="contextual").parse(text) == built.parse(text)
+    assert lark_cache._load(cached_file, {}) is not None
+
+
+def test_the_parser_cache_is_not_used_in_a_folder_others_may_write(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from skillc.compiler.frontends import lark_cache
+
+    shared = tmp_path / "shared"
+    shared.mkdir()
+    shared.chmod(0o777)
+    monkeypatch.setenv("SKILLC_CACHE_DIR", str(shared))
+    monkeypatch.delenv("SKILLC_NO_CACHE", raising=False)
+    assert lark_cache.cache_dir() is None
+    monkeypatch.setenv("SKILLC_CACHE_DIR", str(tmp_path / "mine"))
+    assert lark_cache.cache_dir() == tmp_path / "mine"
+    monkeypatch.setenv("SKILLC_NO_CACHE", "1")
+    assert lark_cache.cache_dir() is None
+
+
+def test_progress_bar_on_a_terminal_only(monkeypatch: pytest.MonkeyPatch) -> None:
+    import io
+    import sys
+
+    pytest.importorskip("tqdm")
+    from skillc.compiler.apps.progress import bar
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    terminal = Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    with bar(3, "recording", "episode") as progress:
+        for i in range(3):
+            progress.write(f"episode {i}: 12 steps")
+            progress.update(postfix=f"ok {i + 1}/{i + 1}")
+    shown = terminal.getvalue()
+    assert "recording:" in shown and "/3 [" in shown and "episode 2: 12 steps" in shown
+    pipe = io.StringIO()
+    monkeypatch.setattr(sys, "stderr", pipe)
+    with bar(3, "recording", "episode") as progress:
+        progress.write("episode 0: 12 steps")
+        progress.update()
+    assert pipe.getvalue() == "episode 0: 12 steps\n"  # the lines, no bar

@@ -15,7 +15,7 @@ pytest.importorskip("mujoco", reason="the sim extra (mujoco) is not installed")
 
 from click.testing import CliRunner
 from skillc.compiler.api import compile_path
-from skillc.compiler.cli import cli
+from skillc.compiler.apps.cli import cli
 from skillc.runtime.executor import run
 from skillc.runtime.loader import load_tree
 from skillc.runtime.worlds import make_world

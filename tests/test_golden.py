@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-from skillc.compiler.cli import cli
+from skillc.compiler.apps.cli import cli
 
 GOLDEN = Path(__file__).parent / "golden"
 

@@ -42,6 +42,7 @@ from skillc.compiler.diagnostics import DiagnosticSink
 from skillc.compiler.formatting import format_text
 from skillc.compiler.frontends.loader import decode_source
 from skillc.compiler.frontends.source import parse_module
+from skillc.compiler.messages import UNCLOSED_BRACE
 
 PROPERTY = settings(
     max_examples=200,
@@ -595,6 +596,127 @@ def test_mutated_programs_never_raise(text: str) -> None:
     if out is not None:
         # Whatever parses formats idempotently.
         assert fmt(out) == out
+
+
+# --------------------------------------------------------------------------- (c) a deleted `}`
+
+BRACE = re.compile(r'"(?:[^"\\\n]|\\.)*"|#[^\n]*|[{}]')
+"""Braces outside strings and comments."""
+
+
+def brace_pairs(text: str) -> dict[int, int]:
+    """Offset of each `}` → offset of its `{` (the text's braces balance)."""
+    pairs, stack = {}, []
+    for m in BRACE.finditer(text):
+        if m.group() == "{":
+            stack.append(m.start())
+        elif m.group() == "}":
+            pairs[m.start()] = stack.pop()
+    assert not stack
+    return pairs
+
+
+def position(text: str, offset: int) -> tuple[int, int]:
+    """(line, column) of an offset, both from 1, as the lexer counts them."""
+    return text.count("\n", 0, offset) + 1, offset - (text.rfind("\n", 0, offset) + 1) + 1
+
+
+def unclosed_braces_reported(text: str) -> list[tuple[int, int]]:
+    """Check ``text``: it is refused, and every `{` reported unclosed is a `{` of the text."""
+    result = api.check_text(text, shown=SHOWN)
+    assert not result.ok
+    assert_positioned(result, text)
+    lines = text.split("\n")
+    reported = []
+    for diag in result.sink.diagnostics:
+        if diag.message == UNCLOSED_BRACE.text:
+            o = diag.origin
+            assert o is not None and lines[o.line - 1][o.col - 1] == "{", diag
+            assert diag.hint and "`}`" in diag.hint
+            reported.append((o.line, o.col))
+    assert reported, result.render()
+    assert format_text(text, SHOWN, DiagnosticSink()) is None
+    return reported
+
+
+@st.composite
+def deleted_brace(draw: st.DrawFn, formatted: bool) -> tuple[str, tuple[int, int]]:
+    """A program with one `}` deleted, and where the `{` it closed is.
+
+    In formatted code, the `}` of `} else {` goes with its space: the `else`
+    keeps its indentation, as it has when the `}` was forgotten, not deleted.
+    """
+    text = draw(programs())
+    if formatted:
+        text = fmt(text)
+    pairs = brace_pairs(text)
+    assume(pairs)
+    closer = draw(st.sampled_from(sorted(pairs)))
+    end = closer + 2 if formatted and text.startswith("} else", closer) else closer + 1
+    return text[:closer] + text[end:], position(text, pairs[closer])
+
+
+@PROGRAM_PROPERTY
+@given(deleted_brace(formatted=False))
+def test_deleted_brace_is_reported_at_an_opening_brace(case: tuple[str, tuple[int, int]]) -> None:
+    """Whatever the layout, a deleted `}` is reported as an unclosed `{`, never a traceback."""
+    unclosed_braces_reported(case[0])
+
+
+@PROGRAM_PROPERTY
+@given(deleted_brace(formatted=True))
+def test_deleted_brace_in_formatted_code_is_found_by_indentation(case: tuple[str, tuple[int, int]]) -> None:
+    """In formatted code the indentation tells exactly which `{` lost its `}`."""
+    text, opener = case
+    assert unclosed_braces_reported(text) == [opener], text
+
+
+@pytest.mark.parametrize(
+    ("text", "opener", "hint"),
+    [
+        ("task t {\n    a()\n", (1, 8), "at the end of the file"),
+        ("task t {\n    if c() {\n        a()\n    b()\n}\n", (2, 12), "after line 6, where the indented block of line 5 ends"),
+        ("task t {\n    if c() {\n    a()\n}\n", (2, 12), "after line 5: the next line"),
+        ("enum E { a, b\naction d()\n", (1, 8), "after line 4: the next line"),
+        ("task t {\n\tif c() {\n\t\ta()\n\tb()\n}\n", (2, 9), "after line 6,"),
+    ],
+    ids=["eof", "dedent", "no-indent", "one-line", "tabs"],
+)
+def test_unclosed_brace_hint(text: str, opener: tuple[int, int], hint: str) -> None:
+    """Line numbers count the three declarations put first."""
+    text = "action a()\naction b()\ncondition c()\n" + text
+    opener = (opener[0] + 3, opener[1])
+    assert unclosed_braces_reported(text) == [opener]
+    result = api.check_text(text, shown=SHOWN)
+    diag = next(d for d in result.sink.diagnostics if d.message == UNCLOSED_BRACE.text)
+    assert diag.hint is not None and hint in diag.hint, diag.hint
+
+
+def test_unclosed_brace_before_an_unrelated_error_reports_both() -> None:
+    # The `=` is wrong whatever the braces: both errors are reported, the parser's one as usual.
+    result = api.check_text("action go(x: Int)\ntask t {\n    go(=)\n", shown=SHOWN)
+    messages = [d.message for d in result.sink.diagnostics]
+    assert UNCLOSED_BRACE.text in messages and any("unexpected `=`" in m for m in messages)
+
+
+def test_unclosed_brace_notes_where_the_parser_stopped() -> None:
+    text = "action a()\nskill s {\n    a()\nskill u {\n    a()\n}\n"
+    result = api.check_text(text, shown=SHOWN)
+    (diag,) = result.sink.diagnostics
+    assert diag.message == UNCLOSED_BRACE.text and diag.origin is not None and diag.origin.line == 2
+    (note,) = diag.notes
+    assert note[1] is not None and note[1].line == 4
+
+
+def test_braces_in_strings_and_comments_do_not_count() -> None:
+    text = 'action say(x: String)\ntask t {  # {\n    say("{")\n    say("}}")\n'
+    assert unclosed_braces_reported(text) == [(2, 8)]
+
+
+def test_a_brace_too_many_is_not_an_unclosed_brace() -> None:
+    result = api.check_text("action a()\ntask t {\n    a()\n}\n}\n", shown=SHOWN)
+    assert not result.ok
+    assert all(d.message != UNCLOSED_BRACE.text for d in result.sink.diagnostics)
 
 
 # --------------------------------------------------------------------------- regressions of known bugs

@@ -17,10 +17,11 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner, Result
-from skillc.compiler.cli import cli
+from skillc.compiler.apps.cli import cli
 from skillc.compiler.frontends.source import MAX_NESTING, MAX_SOURCE_BYTES
 
 COMMANDS = ("check", "compile", "fmt", "lib")
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def run(*args: str | Path) -> Result:
@@ -102,16 +103,173 @@ def test_utf8_bom_is_accepted(tmp_path: Path) -> None:
     ids=["empty", "newlines", "comment", "comments", "semicolons"],
 )
 def test_file_without_definitions(tmp_path: Path, text: str) -> None:
-    """A file that declares nothing is a valid, empty library: check is silent, compile warns W103."""
+    """A file that declares nothing is a valid, empty library: check and compile both warn W103."""
     path = tmp_path / "nothing.skill"
     path.write_text(text, encoding="utf-8")
     result = run("check", path)
-    assert result.exit_code == 0 and result.stderr == ""
+    assert result.exit_code == 0
+    assert result.stderr.count("warning[W103]") == 1
     result = run("compile", path)
+    assert result.stderr.count("warning[W103]") == 1
     assert result.exit_code == 0
     assert "warning[W103]" in result.stderr
     assert result.stdout.startswith("<?xml") and "<BehaviorTree" not in result.stdout
     assert run("fmt", "--check", path).exit_code in (0, 1)
+
+
+# --------------------------------------------------------------------------- the wrong kind of file
+
+TREE_XML = '<root BTCPP_format="4">\n  <BehaviorTree ID="t">\n    <AlwaysSuccess/>\n  </BehaviorTree>\n</root>\n'
+
+
+@pytest.mark.parametrize(
+    ("prefix", "position"),
+    [("", "1:1"), ('<?xml version="1.0"?>\n', "1:1"), ("\ufeff\n\n  ", "3:3"), ("<!-- made by Groot -->\n", "1:1")],
+    ids=["root", "prolog", "bom-and-blank-lines", "comment"],
+)
+def test_behavior_tree_xml_given_as_source(tmp_path: Path, prefix: str, position: str) -> None:
+    """`skillc check tree.xml`: the file is named BehaviorTree.CPP XML, with the commands that read it."""
+    path = tmp_path / "tree.xml"
+    path.write_text(prefix + TREE_XML, encoding="utf-8")
+    assert_refused(path, "E004")
+    for command in COMMANDS:
+        stderr = run(command, path).stderr
+        assert f"tree.xml:{position}: error[E004]: this file is BehaviorTree.CPP XML" in stderr, stderr
+        assert "skillc decompile" in stderr and "skillc run" in stderr
+        assert "unexpected character" not in stderr
+
+
+def test_other_xml_given_as_source(tmp_path: Path) -> None:
+    path = tmp_path / "page.skill"
+    path.write_text("<html><body/></html>\n", encoding="utf-8")
+    stderr = run("check", path).stderr
+    assert "error[E004]: this file is XML, not `.skill` source" in stderr and "skillc decompile" in stderr
+
+
+def test_a_less_than_sign_later_is_an_ordinary_syntax_error(tmp_path: Path) -> None:
+    path = tmp_path / "lt.skill"
+    path.write_text("action a()\ntask t { <a/> }\n", encoding="utf-8")
+    stderr = run("check", path).stderr
+    assert "unexpected character '<'" in stderr and "XML" not in stderr
+
+
+# --------------------------------------------------------------------------- the include path
+
+
+def _library(folder: Path, name: str, action: str) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"{name}.skill"
+    path.write_text(f"action {action}()\nskill {name}_skill() {{ {action}() }}\n", encoding="utf-8")
+    return path
+
+
+def _user(folder: Path, text: str = 'import "lib"\ntask t { lib_skill() }\n') -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / "user.skill"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+@pytest.fixture
+def no_skillc_path(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("SKILLC_PATH", raising=False)
+
+
+@pytest.mark.usefixtures("no_skillc_path")
+@pytest.mark.parametrize("command", ["check", "compile", "lib"])
+def test_include_option(tmp_path: Path, command: str) -> None:
+    _library(tmp_path / "libs", "lib", "from_libs")
+    user = _user(tmp_path / "src")
+    assert run(command, user).exit_code == 1
+    result = run(command, "-I", tmp_path / "libs", user)
+    assert result.exit_code == 0, result.stderr
+
+
+@pytest.mark.usefixtures("no_skillc_path")
+def test_include_option_repeats_and_keeps_its_order(tmp_path: Path) -> None:
+    _library(tmp_path / "first", "lib", "from_first")
+    _library(tmp_path / "second", "lib", "from_second")
+    _library(tmp_path / "second", "other", "from_other")
+    user = _user(tmp_path / "src", 'import "lib"\nimport "other"\ntask t { lib_skill() other_skill() }\n')
+    result = run("compile", "-I", tmp_path / "first", "-I", tmp_path / "second", user)
+    assert result.exit_code == 0, result.stderr
+    assert "from_first" in result.stdout and "from_second" not in result.stdout and "from_other" in result.stdout
+
+
+def test_skillc_path_environment_variable(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    _library(tmp_path / "a", "lib", "from_a")
+    _library(tmp_path / "b", "other", "from_b")
+    monkeypatch.setenv("SKILLC_PATH", os.pathsep.join([str(tmp_path / "a"), "", str(tmp_path / "b")]))
+    user = _user(tmp_path / "src", 'import "lib"\nimport "other"\ntask t { lib_skill() other_skill() }\n')
+    result = run("compile", user)
+    assert result.exit_code == 0, result.stderr
+    assert "from_a" in result.stdout and "from_b" in result.stdout
+
+
+def test_search_order(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Next to the file, then -I, then SKILLC_PATH, then the standard library."""
+    _library(tmp_path / "env", "lib", "from_env")
+    _library(tmp_path / "inc", "lib", "from_include")
+    monkeypatch.setenv("SKILLC_PATH", str(tmp_path / "env"))
+    user = _user(tmp_path / "src")
+    assert "from_include" in run("compile", "-I", tmp_path / "inc", user).stdout
+    assert "from_env" in run("compile", user).stdout
+    _library(tmp_path / "src", "lib", "from_beside")
+    assert "from_beside" in run("compile", "-I", tmp_path / "inc", user).stdout
+    # An include folder shadows the standard library, as -I shadows system headers.
+    _library(tmp_path / "inc", "assembly", "my_assembly")
+    user.write_text('import "assembly"\ntask t { assembly_skill() }\n', encoding="utf-8")
+    assert "my_assembly" in run("compile", "-I", tmp_path / "inc", user).stdout
+
+
+def test_import_not_found_lists_where_it_looked(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("SKILLC_PATH", str(tmp_path / "env"))
+    user = _user(tmp_path / "src", 'import "nowhere"\ntask t { succeed }\n')
+    monkeypatch.chdir(tmp_path)
+    stderr = run("check", "-I", "inc", user).stderr
+    assert "error[E006]: cannot find `nowhere.skill`" in stderr
+    expected = "note: searched `src` (next to this file), `inc` (-I), `env` (SKILLC_PATH), the standard library"
+    assert expected in stderr, stderr
+
+
+@pytest.mark.usefixtures("no_skillc_path")
+def test_import_not_found_suggests_a_close_name_on_the_path(tmp_path: Path) -> None:
+    _library(tmp_path / "libs", "gripper", "grip")
+    user = _user(tmp_path / "src", 'import "griper"\ntask t { succeed }\n')
+    stderr = run("check", "-I", tmp_path / "libs", user).stderr
+    assert "did you mean `gripper`?" in stderr
+
+
+@pytest.mark.usefixtures("no_skillc_path")
+def test_unreadable_include_folder_is_skipped(tmp_path: Path) -> None:
+    user = _user(tmp_path / "src", 'import "assembly"\ntask t { MoveTo(sim_card) }\n')
+    long_name = tmp_path / ("x" * 300)
+    assert run("check", "-I", long_name, "-I", tmp_path / "missing", user).exit_code == 0
+
+
+@pytest.mark.usefixtures("no_skillc_path")
+def test_readme_example_runs_from_anywhere(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The README's five lines (`import "transfer"`) compile outside examples/ with -I or SKILLC_PATH."""
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    example = readme.split("## A skill in five lines", 1)[1].split("```", 2)[1].strip("\n") + "\n"
+    assert 'import "transfer"' in example
+    user = _user(tmp_path, example)
+    monkeypatch.chdir(tmp_path)
+    assert run("compile", user).exit_code == 1
+    result = run("compile", "-I", ROOT / "examples", user)
+    assert result.exit_code == 0, result.stderr
+    assert '<BehaviorTree ID="transfer"' in result.stdout
+    monkeypatch.setenv("SKILLC_PATH", str(ROOT / "examples"))
+    assert run("compile", user).stdout == result.stdout
+
+
+@pytest.mark.usefixtures("no_skillc_path")
+def test_run_takes_the_include_path(tmp_path: Path) -> None:
+    _library(tmp_path / "libs", "lib", "from_libs")
+    user = _user(tmp_path / "src")
+    assert run("run", "--world", "scripted", user).exit_code == 1
+    result = run("run", "--world", "scripted", "-I", tmp_path / "libs", user)
+    assert result.exit_code == 0 and "result: SUCCESS" in result.stdout, result.output
 
 
 # --------------------------------------------------------------------------- nesting
@@ -284,7 +442,7 @@ def test_decompile_refuses_bad_paths(tmp_path: Path) -> None:
 
 def _skillc() -> list[str]:
     exe = shutil.which("skillc")
-    return [exe] if exe else [sys.executable, "-c", "from skillc.compiler.cli import main; main()"]
+    return [exe] if exe else [sys.executable, "-c", "from skillc.compiler.apps.cli import main; main()"]
 
 
 @pytest.mark.parametrize(

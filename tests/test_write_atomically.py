@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-from skillc.compiler import cli as cli_module
 from skillc.compiler import fileio
+from skillc.compiler.apps import cli as cli_module
 
 pytestmark = pytest.mark.skipif(sys.platform == "win32", reason="POSIX file modes")
 

@@ -1,6 +1,7 @@
 """Back end: checked IR → BehaviorTree.CPP v4 XML (lxml).
 
-Lowering, as DESIGN.md "Lowering to XML" fixes it:
+Lowering (``docs/btcpp.md`` describes the nodes; ``compiler/btcpp/nodes.py`` says
+which statement lowers to which node and which field goes to which port):
 
 * one ``<BehaviorTree ID>`` per skill, primitive and task that the file
   defines or reaches; ``main_tree_to_execute`` names the entry point;
@@ -9,6 +10,10 @@ Lowering, as DESIGN.md "Lowering to XML" fixes it:
   port remapped explicitly (defaults filled in);
 * a parameter used inside a tree is the blackboard reference ``{param}``;
 * a primitive is ``Sequence[requires, Fallback[skip when, do]]``;
+* ``if c {A}`` / ``while c {A}`` without ``else`` is ``IfThenElse[c, A,
+  AlwaysSuccess]`` / ``WhileDoElse[…]``: a missing ``else`` succeeds;
+  ``else { fail }`` is BT.CPP's two-child form ``IfThenElse[c, A]``, which fails
+  when ``c`` is false; any other ``else`` is the third child;
 * ``<TreeNodesModel>`` declares every leaf and subtree with typed ports, so
   Groot2 and BehaviorTree.CPP accept the file without more metadata.
 
@@ -24,7 +29,8 @@ from dataclasses import dataclass
 from lxml import etree
 
 from .. import ir
-from ..typecheck import Scope, reachable
+from ..btcpp.nodes import LOWERED_FROM, NodeSpec
+from ..typecheck import Scope, bind_arguments, reachable
 
 PORT_TYPES = {
     "Object": "std::string",
@@ -39,6 +45,18 @@ PORT_TYPES = {
 
 class LoweringError(Exception):
     """The IR contains a node the back end cannot lower (a compiler bug, not user error)."""
+
+
+_SEQUENCE = LOWERED_FROM["Sequence"].id
+_FALLBACK = LOWERED_FROM["Fallback"].id
+_SUCCEED = LOWERED_FROM["Succeed"].id
+_FAIL = LOWERED_FROM["Fail"].id
+_RETRY = LOWERED_FROM["Retry"]
+_CONDITION_TAGS = {
+    ir.Not: LOWERED_FROM["Invert"].id,
+    ir.And: _SEQUENCE,
+    ir.Or: _FALLBACK,
+}
 
 
 def port_type(type_name: str) -> str:
@@ -79,15 +97,25 @@ def reachable_definitions(program: ir.Program, scope: Scope) -> list[ir.Primitiv
     return [d for d in scope.definitions.values() if d.name in seen]
 
 
+Origins = list[tuple[etree._Element, ir.Origin]]
+"""Each element and the IR node it was lowered from, for source maps (backends/source_map.py)."""
+
+
 @dataclass
 class _Context:
     scope: Scope
     locals: frozenset[str]
     leaves_used: set[str]
+    origins: Origins | None = None
 
 
-def emit_xml(program: ir.Program, scope: Scope, main: str | None) -> bytes:
-    """The BehaviorTree.CPP v4 XML document for a checked program."""
+def emit_xml(
+    program: ir.Program, scope: Scope, main: str | None, origins: Origins | None = None
+) -> bytes:
+    """The BehaviorTree.CPP v4 XML document for a checked program.
+
+    ``origins``, when given, receives each element and the IR node it came from.
+    """
     definitions = reachable_definitions(program, scope)
     root = etree.Element("root")
     root.set("BTCPP_format", "4")
@@ -95,7 +123,7 @@ def emit_xml(program: ir.Program, scope: Scope, main: str | None) -> bytes:
         root.set("main_tree_to_execute", main)
     leaves_used: set[str] = set()
     for defn in definitions:
-        root.append(lower_definition(defn, scope, leaves_used))
+        root.append(lower_definition(defn, scope, leaves_used, origins))
     root.append(tree_nodes_model(definitions, leaves_used, scope))
     etree.indent(root, space="  ")
     body = etree.tostring(root, encoding="unicode")
@@ -103,7 +131,10 @@ def emit_xml(program: ir.Program, scope: Scope, main: str | None) -> bytes:
 
 
 def lower_definition(
-    defn: ir.Primitive | ir.Skill, scope: Scope, leaves_used: set[str]
+    defn: ir.Primitive | ir.Skill,
+    scope: Scope,
+    leaves_used: set[str],
+    origins: Origins | None = None,
 ) -> etree._Element:
     """One ``<BehaviorTree>`` for a primitive, skill or task."""
     tree = etree.Element("BehaviorTree")
@@ -114,11 +145,13 @@ def lower_definition(
     local_names = {p.name for p in defn.params}
     if isinstance(defn, ir.Skill):
         local_names.update(_set_keys(defn.body))
-    ctx = _Context(scope, frozenset(local_names), leaves_used)
+    ctx = _Context(scope, frozenset(local_names), leaves_used, origins)
     if isinstance(defn, ir.Primitive):
         tree.append(lower_primitive(defn, ctx))
     else:
         tree.append(lower_body(defn.body, ctx))
+    if origins is not None:
+        origins.append((tree, defn.origin))
     return tree
 
 
@@ -131,14 +164,16 @@ def lower_primitive(prim: ir.Primitive, ctx: _Context) -> etree._Element:
     if prim.do is None:
         raise LoweringError(f"primitive {prim.name} has no action")
     action = lower_call(prim.do, ctx)
+    if ctx.origins is not None:
+        ctx.origins.append((action, prim.do.origin))
     if prim.skip_when is not None:
-        fallback = etree.Element("Fallback")
+        fallback = etree.Element(_FALLBACK)
         fallback.append(lower_cond(prim.skip_when, ctx))
         fallback.append(action)
         action = fallback
     if prim.requires is None:
         return action
-    seq = etree.Element("Sequence")
+    seq = etree.Element(_SEQUENCE)
     seq.append(lower_cond(prim.requires, ctx))
     seq.append(action)
     return seq
@@ -148,10 +183,9 @@ def lower_body(body: ir.Body, ctx: _Context) -> etree._Element:
     """A statement list: the statement itself when alone, else a Sequence."""
     if len(body) == 1:
         return lower_stmt(body[0], ctx)
-    seq = etree.Element("Sequence")
     if not body:
-        seq.tag = "AlwaysSuccess"
-        return seq
+        return etree.Element(_SUCCEED)
+    seq = etree.Element(_SEQUENCE)
     for stmt in body:
         seq.append(lower_stmt(stmt, ctx))
     return seq
@@ -182,41 +216,49 @@ def lower_call(call: ir.Call, ctx: _Context) -> etree._Element:
     return element
 
 
-def bind_arguments(
-    call: ir.Call, params: tuple[ir.Param, ...]
-) -> list[tuple[ir.Param, ir.Value | None]]:
-    """(parameter, value) pairs in parameter order, defaults filled in."""
-    given: dict[str, ir.Value] = {}
-    positional = [a for a in call.args if a.keyword is None]
-    for param, arg in zip(params, positional, strict=False):
-        given[param.name] = arg.value
-    for arg in call.args:
-        if arg.keyword is not None:
-            given[arg.keyword] = arg.value
-    return [(p, given.get(p.name, p.default)) for p in params]
-
-
 def lower_cond(cond: ir.Cond, ctx: _Context) -> etree._Element:
     """A condition: leaf, Inverter (not), Sequence (and), Fallback (or), constants."""
+    element = _lower_cond(cond, ctx)
+    if ctx.origins is not None:
+        ctx.origins.append((element, cond.origin))
+    return element
+
+
+def _lower_cond(cond: ir.Cond, ctx: _Context) -> etree._Element:
     if isinstance(cond, ir.Call):
         return lower_call(cond, ctx)
-    if isinstance(cond, ir.Not):
-        element = etree.Element("Inverter")
-        element.append(lower_cond(cond.operand, ctx))
-        return element
-    if isinstance(cond, ir.And | ir.Or):
-        element = etree.Element("Sequence" if isinstance(cond, ir.And) else "Fallback")
-        for operand in cond.operands:
+    if isinstance(cond, ir.Not | ir.And | ir.Or):
+        element = etree.Element(_CONDITION_TAGS[type(cond)])
+        operands = (cond.operand,) if isinstance(cond, ir.Not) else cond.operands
+        for operand in operands:
             element.append(lower_cond(operand, ctx))
         return element
     if isinstance(cond, ir.Const):
-        return etree.Element("AlwaysSuccess" if cond.value else "AlwaysFailure")
+        return etree.Element(_SUCCEED if cond.value else _FAIL)
     raise LoweringError(f"no lowering for condition {type(cond).__name__}")
 
 
-def _children(tag: str) -> Callable[[ir.Stmt, _Context], etree._Element]:
+Lowering = Callable[[ir.Stmt, _Context], etree._Element]
+"""How one statement class becomes an element."""
+
+
+def _with_ports(spec: NodeSpec, stmt: ir.Stmt, ctx: _Context) -> etree._Element:
+    """The node's element with every port that carries a field of the statement (None: unset)."""
+    element = etree.Element(spec.id)
+    for port in spec.ports:
+        if port.ir_field is None:
+            continue
+        value = getattr(stmt, port.ir_field)
+        if isinstance(value, ir.Name | ir.Literal):
+            element.set(port.name, value_text(value, ctx.locals))
+        elif value is not None:
+            element.set(port.name, str(value))
+    return element
+
+
+def _children(spec: NodeSpec) -> Lowering:
     def lower(stmt: ir.Stmt, ctx: _Context) -> etree._Element:
-        element = etree.Element(tag)
+        element = _with_ports(spec, stmt, ctx)
         for child in ir.body_of(stmt)[0]:
             element.append(lower_stmt(child, ctx))
         return element
@@ -224,63 +266,66 @@ def _children(tag: str) -> Callable[[ir.Stmt, _Context], etree._Element]:
     return lower
 
 
-def _decorator(
-    tag: str, port: str | None = None, attr: str = ""
-) -> Callable[[ir.Stmt, _Context], etree._Element]:
+def _decorator(spec: NodeSpec) -> Lowering:
     def lower(stmt: ir.Stmt, ctx: _Context) -> etree._Element:
-        element = etree.Element(tag)
-        if port is not None:
-            element.set(port, str(getattr(stmt, attr)))
+        element = _with_ports(spec, stmt, ctx)
         element.append(lower_body(ir.body_of(stmt)[0], ctx))
         return element
 
     return lower
 
 
-def _lower_parallel(stmt: ir.Stmt, ctx: _Context) -> etree._Element:
-    assert isinstance(stmt, ir.Parallel)
-    element = _children("Parallel")(stmt, ctx)
-    if stmt.success is not None:
-        element.set("success_count", str(stmt.success))
-    if stmt.failure is not None:
-        element.set("failure_count", str(stmt.failure))
-    return element
-
-
-def _lower_branching(tag: str) -> Callable[[ir.Stmt, _Context], etree._Element]:
+def _branching(spec: NodeSpec) -> Lowering:
     def lower(stmt: ir.Stmt, ctx: _Context) -> etree._Element:
         assert isinstance(stmt, ir.If | ir.While)
-        element = etree.Element(tag)
+        element = _with_ports(spec, stmt, ctx)
         element.append(lower_cond(stmt.cond, ctx))
         then = stmt.then if isinstance(stmt, ir.If) else stmt.body
         element.append(lower_body(then, ctx))
-        if stmt.orelse is not None:
+        if stmt.orelse is None:
+            # No `else`: nothing to do when the condition is false, so the statement succeeds.
+            # BT.CPP's two-child form would fail instead.
+            element.append(etree.Element(_SUCCEED))
+        elif not is_fail_else(stmt.orelse):
             element.append(lower_body(stmt.orelse, ctx))
+        # `else { fail }` is BT.CPP's own two-child form: the condition's FAILURE is the result.
         return element
 
     return lower
 
 
+def is_fail_else(orelse: ir.Body | None) -> bool:
+    """Whether an ``else`` branch is exactly ``else { fail }`` (lowered to the two-child form)."""
+    return orelse is not None and len(orelse) == 1 and isinstance(orelse[0], ir.Fail)
+
+
+def _leaf(spec: NodeSpec) -> Lowering:
+    return lambda stmt, ctx: _with_ports(spec, stmt, ctx)
+
+
+def _lowering(spec: NodeSpec) -> Lowering:
+    """The lowering of the statement ``spec.lowers_from`` names, chosen by the node's shape."""
+    if spec.is_leaf:
+        return _leaf(spec)
+    if spec.category == "Decorator":
+        return _decorator(spec)
+    if spec.min_children == 2 and spec.max_children == 3:
+        return _branching(spec)  # IfThenElse, WhileDoElse: condition, then, else
+    return _children(spec)
+
+
 def _lower_until(stmt: ir.Stmt, ctx: _Context) -> etree._Element:
     """``until c max N {B}`` → Fallback[c, RetryUntilSuccessful(N)[Sequence[B…, c]]]."""
     assert isinstance(stmt, ir.Until)
-    fallback = etree.Element("Fallback")
+    fallback = etree.Element(_FALLBACK)
     fallback.append(lower_cond(stmt.cond, ctx))
-    retry = etree.SubElement(fallback, "RetryUntilSuccessful")
-    retry.set("num_attempts", str(stmt.max if stmt.max is not None else -1))
-    seq = etree.SubElement(retry, "Sequence")
+    retry = etree.SubElement(fallback, _RETRY.id)
+    retry.set(_RETRY.ports[0].name, str(stmt.max if stmt.max is not None else -1))
+    seq = etree.SubElement(retry, _SEQUENCE)
     for child in stmt.body:
         seq.append(lower_stmt(child, ctx))
     seq.append(lower_cond(stmt.cond, ctx))
     return fallback
-
-
-def _lower_set(stmt: ir.Stmt, ctx: _Context) -> etree._Element:
-    assert isinstance(stmt, ir.Set)
-    element = etree.Element("SetBlackboard")
-    element.set("output_key", stmt.key)
-    element.set("value", value_text(stmt.value, ctx.locals))
-    return element
 
 
 def _lower_call_stmt(stmt: ir.Stmt, ctx: _Context) -> etree._Element:
@@ -293,34 +338,14 @@ def _lower_check(stmt: ir.Stmt, ctx: _Context) -> etree._Element:
     return lower_cond(stmt.cond, ctx)
 
 
-def _constant(tag: str) -> Callable[[ir.Stmt, _Context], etree._Element]:
-    return lambda stmt, ctx: etree.Element(tag)
-
-
-STATEMENT_LOWERINGS: dict[type, Callable[[ir.Stmt, _Context], etree._Element]] = {
+STATEMENT_LOWERINGS: dict[type, Lowering] = {
     ir.Call: _lower_call_stmt,
     ir.Check: _lower_check,
-    ir.Sequence: _children("Sequence"),
-    ir.MemorySequence: _children("SequenceWithMemory"),
-    ir.Fallback: _children("Fallback"),
-    ir.ReactiveSequence: _children("ReactiveSequence"),
-    ir.ReactiveFallback: _children("ReactiveFallback"),
-    ir.Parallel: _lower_parallel,
-    ir.If: _lower_branching("IfThenElse"),
-    ir.While: _lower_branching("WhileDoElse"),
     ir.Until: _lower_until,
-    ir.Retry: _decorator("RetryUntilSuccessful", "num_attempts", "attempts"),
-    ir.Repeat: _decorator("Repeat", "num_cycles", "cycles"),
-    ir.Timeout: _decorator("Timeout", "msec", "msec"),
-    ir.Invert: _decorator("Inverter"),
-    ir.ForceSuccess: _decorator("ForceSuccess"),
-    ir.ForceFailure: _decorator("ForceFailure"),
-    ir.KeepRunning: _decorator("KeepRunningUntilFailure"),
-    ir.Set: _lower_set,
-    ir.Succeed: _constant("AlwaysSuccess"),
-    ir.Fail: _constant("AlwaysFailure"),
+    **{getattr(ir, name): _lowering(spec) for name, spec in LOWERED_FROM.items()},
 }
-"""One lowering per statement class; a test checks that every IR statement has one."""
+"""One lowering per statement class, from the node table; a test checks that every IR
+statement has one."""
 
 
 def lower_stmt(stmt: ir.Stmt, ctx: _Context) -> etree._Element:
@@ -328,7 +353,10 @@ def lower_stmt(stmt: ir.Stmt, ctx: _Context) -> etree._Element:
     lowering = STATEMENT_LOWERINGS.get(type(stmt))
     if lowering is None:
         raise LoweringError(f"no XML lowering for {type(stmt).__name__}")
-    return lowering(stmt, ctx)
+    element = lowering(stmt, ctx)
+    if ctx.origins is not None:
+        ctx.origins.append((element, stmt.origin))
+    return element
 
 
 def tree_nodes_model(

@@ -116,6 +116,22 @@ def format_cond(cond: ir.Cond, parent: int = 0) -> str:
     )
 
 
+def format_contract(leaf: ir.LeafDecl) -> str:
+    """An action's effect clauses: ``requires c ensures a, not b clears d(*)`` (may be empty)."""
+    parts = []
+    if leaf.requires is not None:
+        parts.append(f"requires {format_cond(leaf.requires)}")
+    ensures = [
+        ("" if e.value else "not ") + format_call(e.atom) for e in leaf.effects if e.value is not None
+    ]
+    if ensures:
+        parts.append("ensures " + ", ".join(ensures))
+    clears = [format_call(e.atom) for e in leaf.effects if e.value is None]
+    if clears:
+        parts.append("clears " + ", ".join(clears))
+    return " ".join(parts)
+
+
 def format_param(param: ir.Param) -> str:
     """``b: U = default``."""
     default = f" = {format_value(param.default)}" if param.default is not None else ""
@@ -346,11 +362,14 @@ class _Printer:
 
     def leaf(self, decl: ir.LeafDecl) -> None:
         description = format_literal(decl.description) if decl.description is not None else None
+        contract = format_contract(decl)
         close = self.params_close(decl.params)
         if close is not None:
             head = f"{decl.kind} {decl.name}("
             tail = ")" if description is None else f") {description}"
             self.param_listing(head, decl.origin, decl.params, close, tail)
+            if contract:
+                self.lines.append(INDENT + contract)
             return
         text = f"{decl.kind} {decl.name}({format_params(decl.params)})"
         if description is None:
@@ -359,6 +378,11 @@ class _Printer:
             lines = [text + " " + description]
         else:
             lines = [text, INDENT + description]
+        if contract:
+            if len(lines[-1]) + 1 + len(contract) <= ONE_LINE_LIMIT:
+                lines[-1] += " " + contract
+            else:
+                lines.append(INDENT + contract)
         self.emit(0, lines[0], decl.origin)
         # A comment after the `)` of parameters written on several lines ends the first line.
         after = _param_end(decl.params[-1]) if decl.params else _start(decl.origin)

@@ -1,31 +1,52 @@
 """Reading `.skill` files and resolving their imports into one program.
 
-Imports resolve relative to the importing file, then in the standard
-library (``stdlib_skills/``).  A file is loaded once however often it is
-imported; an import cycle is an error that names the cycle.
+An import is searched for next to the importing file, then in the include
+path (``-I DIR`` options in order, then the folders of the ``SKILLC_PATH``
+environment variable), then in the standard library (``stdlib_skills/``),
+as a C compiler searches for headers.  A file is loaded once however often
+it is imported; an import cycle is an error that names the cycle.
 """
 
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable, Sequence
 from importlib import resources
 from pathlib import Path
 
 from .. import ir
+from .. import messages as msg
 from ..diagnostics import (
     E_ENCODING,
     E_IMPORT_CYCLE,
-    E_IMPORT_NOT_FOUND,
     E_READ,
     E_TOO_LARGE,
     DiagnosticSink,
+    suggest,
 )
 from .source import MAX_SOURCE_BYTES, parse_module
+
+SKILLC_PATH = "SKILLC_PATH"
+"""The environment variable naming more folders to search for imports (``os.pathsep`` between)."""
 
 
 def stdlib_dir() -> Path:
     """The folder holding the standard library's `.skill` files."""
     return Path(str(resources.files("skillc.stdlib_skills")))
+
+
+def include_path(include: Iterable[Path | str] = ()) -> tuple[tuple[Path, str], ...]:
+    """The folders searched after the importing file's own, each with where it came from.
+
+    ``include`` (the ``-I`` options) comes first, then ``SKILLC_PATH``; the
+    standard library is searched last and is not part of the result.
+    Relative folders are relative to the working directory.
+    """
+    found = [(Path(d), "-I") for d in include]
+    found += [
+        (Path(d), SKILLC_PATH) for d in os.environ.get(SKILLC_PATH, "").split(os.pathsep) if d
+    ]
+    return tuple(found)
 
 
 def display_path(path: Path) -> str:
@@ -86,9 +107,14 @@ def decode_source(data: bytes, shown: str, sink: DiagnosticSink) -> str | None:
     return text.removeprefix("\ufeff")
 
 
-def load_program(path: Path, sink: DiagnosticSink) -> ir.Program | None:
-    """Parse a root file and everything it imports, or None after reporting errors."""
-    loader = _Loader(sink)
+def load_program(
+    path: Path, sink: DiagnosticSink, include: Sequence[Path | str] = ()
+) -> ir.Program | None:
+    """Parse a root file and everything it imports, or None after reporting errors.
+
+    ``include`` holds the ``-I`` folders (see :func:`include_path`).
+    """
+    loader = _Loader(sink, include)
     root = loader.load(path.resolve(), display_path(path), None, ())
     if root is None or sink.has_errors:
         return None
@@ -96,10 +122,14 @@ def load_program(path: Path, sink: DiagnosticSink) -> ir.Program | None:
 
 
 def program_from_text(
-    text: str, shown: str, sink: DiagnosticSink, base_dir: Path | None = None
+    text: str,
+    shown: str,
+    sink: DiagnosticSink,
+    base_dir: Path | None = None,
+    include: Sequence[Path | str] = (),
 ) -> ir.Program | None:
     """Parse source text that is not on disk (its imports resolve from ``base_dir``)."""
-    loader = _Loader(sink)
+    loader = _Loader(sink, include)
     virtual = (base_dir or Path.cwd()).resolve() / "<text>"
     module = parse_module(text, shown, sink)
     if module is None:
@@ -112,8 +142,9 @@ def program_from_text(
 
 
 class _Loader:
-    def __init__(self, sink: DiagnosticSink) -> None:
+    def __init__(self, sink: DiagnosticSink, include: Iterable[Path | str] = ()) -> None:
         self.sink = sink
+        self.include = include_path(include)
         self.modules: list[ir.Module] = []
         self.done: dict[Path, str] = {}
 
@@ -154,15 +185,40 @@ class _Loader:
 
     def _find(self, decl: ir.Import, base: Path) -> Path | None:
         name = decl.path if decl.path.endswith(".skill") else f"{decl.path}.skill"
-        candidates = [base / name, stdlib_dir() / name]
-        for candidate in candidates:
-            if candidate.is_file():
-                return candidate.resolve()
-        available = sorted(p.stem for p in stdlib_dir().glob("*.skill"))
-        self.sink.add(
-            E_IMPORT_NOT_FOUND,
-            f"cannot find `{name}` next to this file or in the standard library",
+        searched = [(base, msg.SEARCHED_NEXT_TO_FILE), *self.include, (stdlib_dir(), "")]
+        for folder, _why in searched:
+            candidate = folder / name
+            try:
+                if candidate.is_file():
+                    return candidate.resolve()
+            except OSError:  # an unreadable folder, a name too long: not found there
+                continue
+        looked = ", ".join(
+            msg.SEARCHED_FOLDER.format(folder=display_path(folder), why=why)
+            if why
+            else msg.SEARCHED_STDLIB
+            for folder, why in searched
+        )
+        self.sink.report(
+            msg.IMPORT_NOT_FOUND.format(name=name),
             decl.origin,
-            hint=f"the standard library has: {', '.join(available)}" if available else None,
+            hint=_not_found_hint(name, [folder for folder, _ in searched]),
+            notes=[(msg.NOTE_IMPORT_SEARCHED.format(folders=looked), None)],
         )
         return None
+
+
+def _not_found_hint(name: str, folders: list[Path]) -> str | None:
+    """A close name among the files the search saw, else what the standard library has."""
+    sub = Path(name).parent
+    near: set[str] = set()
+    for folder in folders:
+        try:
+            near.update((sub / p.stem).as_posix() for p in (folder / sub).glob("*.skill"))
+        except OSError:  # an unreadable folder on the include path hides no suggestion
+            continue
+    close = suggest(Path(name).with_suffix("").as_posix(), near)
+    if close is not None:
+        return close
+    available = sorted(p.stem for p in stdlib_dir().glob("*.skill"))
+    return msg.HINT_STDLIB_HAS.format(names=", ".join(available)) if available else None

@@ -2,8 +2,8 @@
 
 The transformer's methods are named after the grammar's rules
 (``grammar/skill.lark``).  Syntax errors become diagnostics with the
-position, the offending token and what was expected; nothing here raises
-to the caller.
+position, the offending token and what was expected, or the unclosed `{`
+that caused them (``syntax_errors.py``); nothing here raises to the caller.
 """
 
 from __future__ import annotations
@@ -17,17 +17,19 @@ from importlib import resources
 from typing import Any, cast
 
 from lark import Lark, Token, Transformer
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+from lark.exceptions import UnexpectedInput
 
 from .. import ir
 from ..backends.skill_source import Comment, Comments
 from ..diagnostics import (
     E_ENCODING,
-    E_MISPLACED_DESCRIPTION,
     E_NESTING,
     E_SYNTAX,
     DiagnosticSink,
 )
+from ..messages import MISPLACED_DESCRIPTION
+from .lark_cache import build_lark
+from .syntax_errors import report_syntax, report_xml
 
 MAX_SOURCE_BYTES = 16 * 1024 * 1024
 """Larger files are refused: no hand-written or generated skill library is that big."""
@@ -56,12 +58,11 @@ def _seen_closer(token: Token) -> Token:
 def _parser_and_transformer() -> tuple[Lark, _ToIR]:
     text = resources.files("skillc.grammar").joinpath("skill.lark").read_text(encoding="utf-8")
     transformer = _ToIR()
-    lark = Lark(
+    lark = build_lark(  # the tables come from the user's cache after the first run
         text,
         parser="lalr",
         lexer="contextual",
         transformer=transformer,
-        cache=False,
         lexer_callbacks={
             "COMMENT": _seen_comments.append,
             "RPAR": _seen_closer,
@@ -108,57 +109,6 @@ def parse_with_comments(
     return module, comments
 
 
-# Friendly names for the terminals lark reports as expected.
-_TERMINAL_NAMES = {
-    "NAME": "a name",
-    "STRING": "a string",
-    "SIGNED_NUMBER": "a number",
-    "SIGNED_INT": "an integer",
-    "INT": "an integer",
-    "LPAR": "`(`",
-    "RPAR": "`)`",
-    "LBRACE": "`{`",
-    "RBRACE": "`}`",
-    "COMMA": "`,`",
-    "COLON": "`:`",
-    "EQUAL": "`=`",
-    "SEMICOLON": "`;`",
-    "$END": "the end of the file",
-}
-
-
-def _expected(names: set[str]) -> str:
-    shown = set()
-    for name in names:
-        if name in _TERMINAL_NAMES:
-            shown.add(_TERMINAL_NAMES[name])
-        elif name.isupper() and not name.startswith("__"):
-            shown.add(f"`{name.lower()}`")
-    items = sorted(shown)
-    if len(items) > 8:
-        items = [*items[:8], "…"]
-    return ", ".join(items)
-
-
-def _syntax_hint(err: UnexpectedInput, text: str) -> str | None:
-    if isinstance(err, UnexpectedToken):
-        expected = set(err.expected)
-        tok = err.token
-        if tok.type == "EQUAL" and "COLON" in expected:
-            return "a parameter is written `name: Type` (with a colon)"
-        if tok.type == "NAME" and "LPAR" in expected:
-            return "a call needs parentheses, even with no arguments: `name()`"
-        if "RBRACE" in expected and tok.type == "$END":
-            return "a `}` is missing"
-        if "RPAR" in expected and tok.type not in ("RPAR",):
-            return "a `)` may be missing"
-    return None
-
-
-def _origin_from(path: str, line: int, col: int, end_line: int, end_col: int) -> ir.Origin:
-    return ir.Origin(path, line, col, end_line, end_col)
-
-
 def parse_module(text: str, path: str, sink: DiagnosticSink) -> ir.Module | None:
     """Parse one file's text into an IR module, or None after reporting errors."""
     sink.sources[path] = text
@@ -172,6 +122,8 @@ def parse_module(text: str, path: str, sink: DiagnosticSink) -> ir.Module | None
             ir.Origin(path, line, col, line, col + 1),
             hint="skill files are UTF-8 text",
         )
+        return None
+    if report_xml(text, path, sink):
         return None
     depth_error = _nesting_error(text, path)
     if depth_error is not None:
@@ -189,7 +141,7 @@ def parse_module(text: str, path: str, sink: DiagnosticSink) -> ir.Module | None
         with no_cyclic_gc():
             decls = cast(list[ir.Decl], lark.parse(text))
     except UnexpectedInput as err:
-        _report_syntax(err, text, path, sink)
+        report_syntax(err, text, path, sink)
         return None
     except RecursionError:
         sink.add(E_NESTING, "the expression is nested too deeply", ir.Origin(path, 1, 1))
@@ -212,38 +164,6 @@ def no_cyclic_gc() -> Iterator[None]:
     finally:
         if was_enabled:
             gc.enable()
-
-
-def _report_syntax(err: UnexpectedInput, text: str, path: str, sink: DiagnosticSink) -> None:
-    line, col = max(err.line, 1), max(err.column, 1)
-    if isinstance(err, UnexpectedToken):
-        tok = err.token
-        if tok.type == "$END":
-            found = "end of file"
-            lines = text.rstrip("\n").split("\n")
-            line, col = len(lines), len(lines[-1]) + 1
-            end = col
-        else:
-            found = f"`{tok.value}`"
-            end = col + max(len(str(tok.value)), 1)
-        message = f"unexpected {found}; expected {_expected(set(err.expected))}"
-        if tok.type == "$END":
-            message = f"unexpected end of file; expected {_expected(set(err.expected))}"
-        origin = _origin_from(path, line, col, line, end)
-    elif isinstance(err, UnexpectedCharacters):
-        pos = err.pos_in_stream or 0
-        ch = text[pos] if pos < len(text) else ""
-        message = f"unexpected character {ch!r}"
-        if ch == "'":
-            message += " (strings use double quotes)"
-        origin = _origin_from(path, line, col, line, col + 1)
-    elif isinstance(err, UnexpectedEOF):
-        message = "unexpected end of the file"
-        origin = _origin_from(path, line, col, line, col)
-    else:  # pragma: no cover - lark has no other subclasses
-        message = str(err)
-        origin = _origin_from(path, line, col, line, col)
-    sink.add(E_SYNTAX, message, origin, hint=_syntax_hint(err, text))
 
 
 _NESTING_TOKEN = re.compile(r'"(?:[^"\\\n]|\\.)*"?|#[^\n]*|[A-Za-z_][A-Za-z0-9_]*|[(){};\n]')
@@ -386,14 +306,50 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
         return [ir.SymbolDecl(kind, str(t), origin=self._t(t)) for t in c[1]]  # type: ignore[arg-type]
 
     def leaf_decl(self, c: list[Any]) -> ir.LeafDecl:
-        kind, name, params, desc = c
+        kind, name, params, desc, *clauses = c
+        requires: ir.Cond | None = None
+        effects: list[ir.Effect] = []
+        for clause_kind, value in clauses:
+            if clause_kind == "requires":
+                # two `requires` clauses mean both: one condition, as a primitive's `and`
+                requires = value if requires is None else ir.And((requires, value), origin=value.origin)
+            else:
+                effects.extend(value)
         return ir.LeafDecl(
             str(kind),  # type: ignore[arg-type]
             str(name),
             tuple(params or ()),
             _unquote(desc) if desc is not None else None,
+            requires,
+            tuple(effects),
             origin=self._t(name),
         )
+
+    # ---- effects (compile time only: docs/effects.md)
+    def effect_requires(self, c: list[Any]) -> tuple[str, ir.Cond]:
+        return ("requires", c[1])
+
+    def effect_ensures(self, c: list[Any]) -> tuple[str, list[ir.Effect]]:
+        return ("effects", list(c[1:]))
+
+    def effect_clears(self, c: list[Any]) -> tuple[str, list[ir.Effect]]:
+        return ("effects", [ir.Effect(atom, None, origin=atom.origin) for atom in c[1:]])
+
+    def effect_lit(self, c: list[Any]) -> ir.Effect:
+        negation, atom = c
+        origin = atom.origin if negation is None else self._join(self._t(negation), atom.origin)
+        return ir.Effect(atom, negation is None, origin=origin)
+
+    def effect_atom(self, c: list[Any]) -> ir.Call:
+        name, args = c
+        return ir.Call(str(name), tuple(args or ()), origin=self._t(name))
+
+    def effect_args(self, c: list[ir.Arg]) -> list[ir.Arg]:
+        return list(c)
+
+    def wildcard_arg(self, c: list[Token]) -> ir.Arg:
+        origin = self._t(c[0])
+        return ir.Arg(ir.Name(ir.WILDCARD, origin=origin), None, origin=origin)
 
     def alias_decl(self, c: list[Token]) -> ir.Alias:
         return ir.Alias(str(c[0]), str(c[1]), origin=self._t(c[0]))
@@ -428,9 +384,8 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
             seen[kind] = origin
             if kind == "description":
                 if index != 0:
-                    self.sink.add(
-                        E_MISPLACED_DESCRIPTION,
-                        "a description must come first in the primitive",
+                    self.sink.report(
+                        MISPLACED_DESCRIPTION,
                         origin,
                     )
                 description = value
@@ -466,9 +421,8 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
                 if index == 0:
                     description = stmt.text
                 else:
-                    self.sink.add(
-                        E_MISPLACED_DESCRIPTION,
-                        "a string can only be the first statement (the skill's description)",
+                    self.sink.report(
+                        MISPLACED_DESCRIPTION,
                         stmt.origin,
                     )
             else:
@@ -489,9 +443,8 @@ class _ToIR(Transformer[Token, list[ir.Decl]]):
     def _body(self, block: _Block) -> ir.Body:
         for stmt in block.stmts:
             if isinstance(stmt, _Description):
-                self.sink.add(
-                    E_MISPLACED_DESCRIPTION,
-                    "a string can only be the first statement of a skill (its description)",
+                self.sink.report(
+                    MISPLACED_DESCRIPTION,
                     stmt.origin,
                 )
         return tuple(s for s in block.stmts if not isinstance(s, _Description))

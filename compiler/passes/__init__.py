@@ -13,12 +13,12 @@ from .manager import (
     PASS_NAMES,
     PASSES,
     Pass,
+    PassUnavailable,
     dump_program,
     optimize,
     passes_at,
     require_level,
 )
-from .rewrite import PassUnavailable
 
 __all__ = [
     "LEVELS",

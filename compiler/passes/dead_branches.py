@@ -13,10 +13,12 @@ Rules (each exact under the assumptions of ``docs/optimiser.md``):
 * a ``sequence``/``fallback``/``reactive``/``memory``/``parallel`` block
   of one statement is that statement; a ``reactive`` block whose statements
   all complete in the tick they start is a plain ``sequence`` (``fallback``);
-* ``if true {A} else {B}`` → A, ``if false …`` → B (or ``fail``), equal
-  branches → the branch, ``if c {succeed}`` → ``check c``, ``else {fail}``
-  is dropped, ``if not c {A} else {B}`` → ``if c {B} else {A}``; ``while``
-  likewise, and a ``while`` whose branches are instant is an ``if``;
+* ``if true {A} else {B}`` → A, ``if false …`` → B (or ``succeed``: a
+  missing ``else`` succeeds), equal branches (a missing ``else`` counts as
+  ``succeed``) → the branch, ``if c {succeed} else {fail}`` → ``check c``,
+  ``if c {fail}`` → ``check not c``, ``else {succeed}`` is dropped, ``if not c
+  {A} else {B}`` → ``if c {B} else {A}``; ``while`` likewise, and a ``while``
+  whose branches are instant is an ``if``;
 * ``until true`` → ``succeed``; ``until false max N {B}`` → ``retry(N) {B; fail}``;
 * ``invert { invert { x } }`` → x, ``invert { succeed }`` → ``fail``,
   ``invert { force success {…} }`` → ``force failure {…}``;
@@ -45,13 +47,9 @@ from .rewrite import (
     Context,
     as_stmt,
     body_context,
-    map_cond_operands,
     map_definitions,
-    same_body,
     scope_of,
-    with_bodies,
-    with_cond,
-    with_skill_body,
+    transform_definition,
 )
 
 _MAX_LOCAL_REWRITES = 32
@@ -75,59 +73,76 @@ def dead_branches(program: ir.Program) -> ir.Program:
 
 def fold(cond: ir.Cond) -> ir.Cond:
     """Fold constants and double negations out of a condition (the same node if none)."""
-    if isinstance(cond, ir.Not):
-        operand = fold(cond.operand)
+    new = ir.transform(cond, _fold, opaque=(ir.Call,))
+    assert isinstance(new, ir.Call | ir.Not | ir.And | ir.Or | ir.Const)
+    return new
+
+
+def _fold(node: ir.Node) -> ir.Node:
+    """One condition node, its operands already folded."""
+    if isinstance(node, ir.Not):
+        operand = node.operand
         if isinstance(operand, ir.Const):
-            return ir.Const(not operand.value, origin=cond.origin)
+            return ir.Const(not operand.value, origin=node.origin)
         if isinstance(operand, ir.Not):
             return operand.operand
-        return cond if operand is cond.operand else dataclasses.replace(cond, operand=operand)
-    if isinstance(cond, ir.And | ir.Or):
-        folded = map_cond_operands(cond, fold)
-        assert isinstance(folded, ir.And | ir.Or)
-        unit = isinstance(cond, ir.And)  # `true` is neutral in `and`, `false` in `or`
-        operands = [op for op in folded.operands
+        return node
+    if isinstance(node, ir.And | ir.Or):
+        unit = isinstance(node, ir.And)  # `true` is neutral in `and`, `false` in `or`
+        operands = [op for op in node.operands
                     if not (isinstance(op, ir.Const) and op.value is unit)]
         if any(isinstance(op, ir.Const) for op in operands):
-            return ir.Const(not unit, origin=cond.origin)
+            return ir.Const(not unit, origin=node.origin)
         if not operands:
-            return ir.Const(unit, origin=cond.origin)
+            return ir.Const(unit, origin=node.origin)
         if len(operands) == 1:
             return operands[0]
-        if len(operands) == len(folded.operands):
-            return folded
-        return dataclasses.replace(folded, operands=tuple(operands))
-    return cond
+        if len(operands) == len(node.operands):
+            return node
+        return dataclasses.replace(node, operands=tuple(operands))
+    return node
 
 
 class _Rewriter:
     def __init__(self, analysis: Analysis) -> None:
         self.analysis = analysis
 
-    def definition(self, defn: ir.Primitive | ir.Skill) -> ir.Primitive | ir.Skill:
-        if isinstance(defn, ir.Primitive):
-            return self.primitive(defn)
-        return with_skill_body(defn, self.body(defn.body, Context.SEQUENCE), "dead_branches")
+    def definition(self, defn: ir.Definition) -> ir.Definition:
+        return transform_definition(defn, self.node, "dead_branches")
+
+    def node(self, node: ir.Node) -> ir.Node:
+        """One node, everything inside it already rewritten."""
+        if isinstance(node, ir.Not | ir.And | ir.Or):
+            return _fold(node)
+        if isinstance(node, ir.Primitive):
+            return self.primitive(node)
+        stmt = ir.map_bodies(node, lambda body: self.body(body, body_context(node)))
+        if not isinstance(stmt, ir.Stmt) or isinstance(stmt, ir.Call):
+            return stmt  # a skill, a value, or a call (no rule rewrites a call)
+        for _ in range(_MAX_LOCAL_REWRITES):
+            new = self.local(stmt)
+            if new is stmt:
+                break
+            stmt = new
+        return stmt
 
     def primitive(self, prim: ir.Primitive) -> ir.Primitive:
-        requires = fold(prim.requires) if prim.requires is not None else None
-        skip = fold(prim.skip_when) if prim.skip_when is not None else None
+        """Drop ``requires true`` and ``skip when false`` (the conditions are folded)."""
+        requires, skip = prim.requires, prim.skip_when
         if isinstance(requires, ir.Const) and requires.value:
             requires = None
         if isinstance(skip, ir.Const) and not skip.value:
             skip = None
-        if requires is prim.requires and skip is prim.skip_when:
-            return prim
-        return dataclasses.replace(prim, requires=requires, skip_when=skip)
+        return ir.rebuild(prim, requires=requires, skip_when=skip)
 
     # ---- statement lists
-    def body(self, body: ir.Body, context: Context) -> ir.Body:
-        stmts = [self.stmt(s) for s in body]
+    def body(self, body: ir.Body, context: Context) -> ir.Body | list[ir.Stmt]:
+        """A statement list of ``context`` (its statements already rewritten), cut short."""
         if context in SEQUENCE_LIKE:
-            stmts = self._cut(stmts, context, sequence=True)
-        elif context in FALLBACK_LIKE:
-            stmts = self._cut(stmts, context, sequence=False)
-        return same_body(body, stmts)
+            return self._cut(list(body), context, sequence=True)
+        if context in FALLBACK_LIKE:
+            return self._cut(list(body), context, sequence=False)
+        return body
 
     def _cut(self, stmts: list[ir.Stmt], context: Context, *, sequence: bool) -> list[ir.Stmt]:
         """Drop no-op statements and everything after one that ends the list's run."""
@@ -145,20 +160,6 @@ class _Rewriter:
         return out
 
     # ---- statements
-    def stmt(self, stmt: ir.Stmt) -> ir.Stmt:
-        bodies = ir.body_of(stmt)
-        if bodies:
-            context = body_context(stmt)
-            stmt = with_bodies(stmt, tuple(self.body(b, context) for b in bodies))
-        if isinstance(stmt, ir.Check | ir.If | ir.While | ir.Until):
-            stmt = with_cond(stmt, fold(stmt.cond))
-        for _ in range(_MAX_LOCAL_REWRITES):
-            new = self.local(stmt)
-            if new is stmt:
-                break
-            stmt = new
-        return stmt
-
     def local(self, stmt: ir.Stmt) -> ir.Stmt:
         """One local rule applied to ``stmt`` (the same object when none applies)."""
         if isinstance(stmt, ir.Check):
@@ -201,15 +202,15 @@ class _Rewriter:
         if isinstance(cond, ir.Const):
             if cond.value:
                 return as_stmt(then)
-            return as_stmt(orelse) if orelse is not None else ir.Fail(origin=stmt.origin)
-        other = orelse if orelse is not None else (ir.Fail(),)
+            return as_stmt(orelse) if orelse is not None else ir.Succeed(origin=stmt.origin)
+        other = orelse if orelse is not None else (ir.Succeed(),)  # no `else`: succeed
         if then == other:
             return as_stmt(then)  # the condition is pure: only the branch matters
         if then == (ir.Succeed(),) and other == (ir.Fail(),):
             return ir.Check(cond, origin=stmt.origin)
         if then == (ir.Fail(),) and other == (ir.Succeed(),):
             return ir.Check(ir.Not(cond), origin=stmt.origin)
-        if orelse == (ir.Fail(),):
+        if orelse == (ir.Succeed(),):
             return dataclasses.replace(stmt, orelse=None)
         if isinstance(cond, ir.Not) and orelse is not None:
             return dataclasses.replace(stmt, cond=cond.operand, then=orelse, orelse=then)
@@ -220,8 +221,8 @@ class _Rewriter:
         if isinstance(cond, ir.Const):
             if cond.value:
                 return as_stmt(body)
-            return as_stmt(orelse) if orelse is not None else ir.Fail(origin=stmt.origin)
-        if orelse == (ir.Fail(),):
+            return as_stmt(orelse) if orelse is not None else ir.Succeed(origin=stmt.origin)
+        if orelse == (ir.Succeed(),):
             return dataclasses.replace(stmt, orelse=None)
         if isinstance(cond, ir.Not) and orelse is not None:
             return dataclasses.replace(stmt, cond=cond.operand, body=orelse, orelse=body)

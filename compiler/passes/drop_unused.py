@@ -50,6 +50,18 @@ def drop_unused(program: ir.Program, *, keep: Iterable[str] = ()) -> ir.Program:
             return decl.name in leaves
         return True
 
+    def kept(decl: ir.Decl) -> ir.Decl:
+        # an action's contract (compile time only) may name a condition nothing calls
+        if not isinstance(decl, ir.LeafDecl) or (decl.requires is None and not decl.effects):
+            return decl
+        effects = tuple(e for e in decl.effects if scope.resolve_alias(e.atom.name) in leaves)
+        requires = decl.requires
+        if requires is not None and any(
+            scope.resolve_alias(c.name) not in leaves for c in ir.calls_in_cond(requires)
+        ):
+            requires = None
+        return ir.rebuild(decl, requires=requires, effects=effects)
+
     return replace_module_decls(
-        program, lambda module: tuple(d for d in module.decls if wanted(d))
+        program, lambda module: tuple(kept(d) for d in module.decls if wanted(d))
     )

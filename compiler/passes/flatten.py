@@ -30,16 +30,7 @@ from __future__ import annotations
 import dataclasses
 
 from .. import ir
-from .rewrite import (
-    Context,
-    body_context,
-    map_cond_operands,
-    map_definitions,
-    same_body,
-    with_bodies,
-    with_cond,
-    with_skill_body,
-)
+from .rewrite import Context, body_context, map_definitions, transform_definition
 
 _SPLICE: dict[Context, tuple[type, ...]] = {
     Context.SEQUENCE: (ir.Sequence,),
@@ -71,33 +62,29 @@ def flatten(program: ir.Program) -> ir.Program:
 
 def flatten_cond(cond: ir.Cond) -> ir.Cond:
     """``a and (b and c)`` → ``a and b and c`` (likewise ``or``); the same node if flat."""
-    if isinstance(cond, ir.Not):
-        operand = flatten_cond(cond.operand)
-        return cond if operand is cond.operand else dataclasses.replace(cond, operand=operand)
-    if isinstance(cond, ir.And | ir.Or):
-        inner = map_cond_operands(cond, flatten_cond)
-        assert isinstance(inner, ir.And | ir.Or)
-        if not any(type(op) is type(cond) for op in inner.operands):
-            return inner
+    new = ir.transform(cond, _node, opaque=(ir.Call,))
+    assert isinstance(new, ir.Call | ir.Not | ir.And | ir.Or | ir.Const)
+    return new
+
+
+def _definition(defn: ir.Definition) -> ir.Definition:
+    return transform_definition(defn, _node, "flatten")
+
+
+def _node(node: ir.Node) -> ir.Node:
+    """One node, its children already flattened."""
+    if isinstance(node, ir.And | ir.Or):
+        if not any(type(op) is type(node) for op in node.operands):
+            return node
         operands: list[ir.Cond] = []
-        for op in inner.operands:
-            if type(op) is type(cond):
+        for op in node.operands:
+            if type(op) is type(node):
                 assert isinstance(op, ir.And | ir.Or)
                 operands.extend(op.operands)
             else:
                 operands.append(op)
-        return dataclasses.replace(inner, operands=tuple(operands))
-    return cond
-
-
-def _definition(defn: ir.Primitive | ir.Skill) -> ir.Primitive | ir.Skill:
-    if isinstance(defn, ir.Skill):
-        return with_skill_body(defn, _body(defn.body, Context.SEQUENCE), "flatten")
-    requires = flatten_cond(defn.requires) if defn.requires is not None else None
-    skip = flatten_cond(defn.skip_when) if defn.skip_when is not None else None
-    if requires is defn.requires and skip is defn.skip_when:
-        return defn
-    return dataclasses.replace(defn, requires=requires, skip_when=skip)
+        return dataclasses.replace(node, operands=tuple(operands))
+    return ir.map_bodies(node, lambda body: _body(body, body_context(node)))
 
 
 def is_instant(stmt: ir.Stmt) -> bool:
@@ -109,14 +96,14 @@ def is_instant(stmt: ir.Stmt) -> bool:
     return False
 
 
-def _body(body: ir.Body, context: Context) -> ir.Body:
-    stmts = [_stmt(s) for s in body]
+def _body(body: ir.Body, context: Context) -> ir.Body | list[ir.Stmt]:
+    """A statement list of ``context`` whose statements are already flattened, spliced."""
     splice = _SPLICE.get(context)
     if splice is None:
-        return same_body(body, stmts)
+        return body
     instant_kind = _INSTANT_SPLICE.get(context)
     spliced: list[ir.Stmt] = []
-    for stmt in stmts:
+    for stmt in body:
         if isinstance(stmt, splice) or (
             instant_kind is not None and type(stmt) is instant_kind and is_instant(stmt)
         ):
@@ -135,14 +122,4 @@ def _body(body: ir.Body, context: Context) -> ir.Body:
             else:
                 split.append(stmt)
         spliced = split
-    return same_body(body, spliced)
-
-
-def _stmt(stmt: ir.Stmt) -> ir.Stmt:
-    bodies = ir.body_of(stmt)
-    if bodies:
-        context = body_context(stmt)
-        stmt = with_bodies(stmt, tuple(_body(b, context) for b in bodies))
-    if isinstance(stmt, ir.Check | ir.If | ir.While | ir.Until):
-        stmt = with_cond(stmt, flatten_cond(stmt.cond))
-    return stmt
+    return spliced

@@ -20,6 +20,7 @@ from .. import ir
 from ..backends.skill_source import format_module
 from .dead_branches import dead_branches
 from .drop_unused import drop_unused
+from .errors import PassUnavailable as PassUnavailable  # re-exported; errors.py says why
 from .flatten import flatten
 from .merge_subtrees import merge_subtrees
 from .minimize_conditions import minimize_conditions, require_pyeda
@@ -32,7 +33,7 @@ PassFunction = Callable[..., ir.Program]
 class Pass:
     """One pass: its function (named like its module), the level that enables it, a summary.
 
-    ``requires``, when given, raises :class:`~.rewrite.PassUnavailable` if a package the
+    ``requires``, when given, raises :class:`PassUnavailable` if a package the
     pass needs is missing; :func:`optimize` calls it before running anything.
     """
 
@@ -65,7 +66,8 @@ PASSES: tuple[Pass, ...] = (
 
 PASS_NAMES: tuple[str, ...] = tuple(p.name for p in PASSES)
 LEVELS = (0, 1, 2)
-"""``-O0`` runs nothing (the XML mirrors the source), ``-O1`` the cheap structural passes, ``-O2`` all."""
+"""``-O0`` runs nothing (the XML mirrors the source), ``-O1`` the cheap structural passes,
+``-O2`` all."""
 MAX_ROUNDS = 10
 """Rounds before the loop stops even without a fixpoint (a note is logged)."""
 
@@ -76,7 +78,7 @@ def passes_at(level: int) -> tuple[Pass, ...]:
 
 
 def require_level(level: int) -> None:
-    """Raise :class:`~.rewrite.PassUnavailable` when a pass of ``-O<level>`` lacks a package it needs."""
+    """Raise :class:`PassUnavailable` when a pass of ``-O<level>`` lacks a package it needs."""
     for p in passes_at(level):
         if p.requires is not None:
             p.requires()
@@ -108,7 +110,7 @@ def optimize(
     ``keep`` names definitions that must survive as they are (the ``--main``
     tree).  With ``dump_after``, the program is printed as `.skill` source
     after every run of that pass (one per round), through ``on_dump``
-    (default: standard error).  Raises :class:`~.rewrite.PassUnavailable` before any
+    (default: standard error).  Raises :class:`PassUnavailable` before any
     pass runs when one of them needs a package that is not installed.
     """
     if level not in LEVELS:

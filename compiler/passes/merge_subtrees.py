@@ -37,6 +37,7 @@ blackboard).
 from __future__ import annotations
 
 import dataclasses
+import itertools
 from collections.abc import Callable, Hashable, Iterable
 from dataclasses import dataclass, field
 
@@ -51,11 +52,9 @@ from .rewrite import (
     names_in_cond,
     names_in_stmt,
     replace_module_decls,
-    same_body,
     scope_of,
     set_keys,
     stmt_size,
-    with_bodies,
     with_skill_body,
 )
 
@@ -88,12 +87,12 @@ def canonical_definition(defn: ir.Primitive | ir.Skill) -> Hashable:
         return (
             "primitive",
             params,
-            _rename_cond(defn.requires, mapping) if defn.requires is not None else None,
-            _rename_cond(defn.skip_when, mapping) if defn.skip_when is not None else None,
-            _rename_call(defn.do, mapping) if defn.do is not None else None,
+            _rename(defn.requires, mapping) if defn.requires is not None else None,
+            _rename(defn.skip_when, mapping) if defn.skip_when is not None else None,
+            _rename(defn.do, mapping) if defn.do is not None else None,
         )
     return ("task" if defn.is_task else "skill", params,
-            tuple(_rename_stmt(s, mapping) for s in defn.body))
+            tuple(_rename(s, mapping) for s in defn.body))
 
 
 def equal_definitions(program: ir.Program) -> list[list[str]]:
@@ -166,73 +165,41 @@ def _merge_definitions(program: ir.Program, keep: frozenset[str]) -> ir.Program:
     return replace_module_decls(program, module_decls)
 
 
-def _rename_value(value: ir.Value, mapping: dict[str, str]) -> ir.Value:
-    if isinstance(value, ir.Name) and value.id in mapping:
-        return ir.Name(mapping[value.id])
-    return value
+def _rename(node: ir.Node, mapping: dict[str, str]) -> ir.Node:
+    """``node`` with the names (values and ``set`` keys) of ``mapping`` renamed."""
 
+    def rename(inner: ir.Node) -> ir.Node:
+        if isinstance(inner, ir.Name) and inner.id in mapping:
+            return dataclasses.replace(inner, id=mapping[inner.id])
+        if isinstance(inner, ir.Set) and inner.key in mapping:
+            return dataclasses.replace(inner, key=mapping[inner.key])
+        return inner
 
-def _rename_call(call: ir.Call, mapping: dict[str, str]) -> ir.Call:
-    return ir.Call(call.name, tuple(ir.Arg(_rename_value(a.value, mapping), a.keyword)
-                                    for a in call.args))
-
-
-def _rename_cond(cond: ir.Cond, mapping: dict[str, str]) -> ir.Cond:
-    if isinstance(cond, ir.Call):
-        return _rename_call(cond, mapping)
-    if isinstance(cond, ir.Not):
-        return ir.Not(_rename_cond(cond.operand, mapping))
-    if isinstance(cond, ir.And | ir.Or):
-        return type(cond)(tuple(_rename_cond(op, mapping) for op in cond.operands))
-    return cond
+    return ir.transform(node, rename)
 
 
 def _rename_stmt(stmt: ir.Stmt, mapping: dict[str, str]) -> ir.Stmt:
-    if isinstance(stmt, ir.Call):
-        return _rename_call(stmt, mapping)
-    if isinstance(stmt, ir.Set):
-        return ir.Set(mapping.get(stmt.key, stmt.key), _rename_value(stmt.value, mapping))
-    bodies = ir.body_of(stmt)
-    if bodies:
-        stmt = with_bodies(stmt, tuple(tuple(_rename_stmt(s, mapping) for s in b)
-                                       for b in bodies))
-    if isinstance(stmt, ir.Check | ir.If | ir.While | ir.Until):
-        stmt = dataclasses.replace(stmt, cond=_rename_cond(stmt.cond, mapping))
-    return stmt
+    """``stmt`` with the names of ``mapping`` renamed (see :func:`_rename`)."""
+    new = _rename(stmt, mapping)
+    assert isinstance(new, type(stmt))
+    return new
 
 
 def _map_calls_in_definition(
     defn: ir.Primitive | ir.Skill, fn: _CallMap
 ) -> ir.Primitive | ir.Skill:
-    if isinstance(defn, ir.Primitive):
-        if defn.do is None:
-            return defn
-        do = fn(defn.do)
-        return defn if do is defn.do else dataclasses.replace(defn, do=do)
-    body = _map_calls_in_body(defn.body, fn)
-    return defn if body is defn.body else dataclasses.replace(defn, body=body)
-
-
-def _map_calls_in_body(body: ir.Body, fn: _CallMap) -> ir.Body:
-    out: list[ir.Stmt] = []
-    for stmt in body:
-        if isinstance(stmt, ir.Call):
-            out.append(fn(stmt))
-            continue
-        bodies = ir.body_of(stmt)
-        if bodies:
-            stmt = with_bodies(stmt, tuple(_map_calls_in_body(b, fn) for b in bodies))
-        out.append(stmt)
-    return same_body(body, out)
+    """``defn`` with ``fn`` applied to every call, the ones in conditions included (they
+    call condition leaves, which ``fn`` keeps)."""
+    new = ir.transform(defn, lambda node: fn(node) if isinstance(node, ir.Call) else node,
+                       opaque=ir.VALUE_HOLDERS)
+    assert isinstance(new, ir.Primitive | ir.Skill)
+    return new
 
 
 # --------------------------------------------------------------------------- shared blocks
 
 ListPath = tuple[tuple[int, int], ...]
 """Where a statement list lies in a skill body: (statement index, body index) steps."""
-
-_BODY_FIELDS = frozenset({"body", "then", "orelse"})
-
 
 @dataclass(frozen=True, slots=True)
 class _Info:
@@ -310,9 +277,10 @@ class _Scan:
             return known
         bodies = ir.body_of(stmt)
         inner = [[self.info(s) for s in b] for b in bodies]
+        body_fields = ir.body_fields(stmt)
         fixed = tuple(
             getattr(stmt, f.name) for f in dataclasses.fields(stmt)
-            if f.compare and f.name not in _BODY_FIELDS
+            if f.compare and f.name not in body_fields
         )
         key = (type(stmt), fixed, tuple(tuple(i.sid for i in b) for b in inner))
         sid = self.structures.setdefault(key, len(self.structures))
@@ -477,7 +445,7 @@ def _apply(program: ir.Program, scope: Scope, chosen: list[_Choice]) -> ir.Progr
 def _replace(
     skill: ir.Skill, replacements: dict[tuple[ListPath, int], tuple[int, ir.Call]]
 ) -> ir.Skill:
-    def rebuild(body: ir.Body, path: ListPath) -> ir.Body:
+    def rebuild(body: ir.Body, path: ListPath) -> list[ir.Stmt]:
         out: list[ir.Stmt] = []
         i = 0
         while i < len(body):
@@ -486,14 +454,15 @@ def _replace(
                 out.append(hit[1])
                 i = hit[0]
                 continue
-            stmt = body[i]
-            bodies = ir.body_of(stmt)
-            if bodies:
-                stmt = with_bodies(
-                    stmt, tuple(rebuild(b, (*path, (i, k))) for k, b in enumerate(bodies))
-                )
-            out.append(stmt)
+            out.append(inside(body[i], path, i))
             i += 1
-        return same_body(body, out)
+        return out
 
-    return with_skill_body(skill, rebuild(skill.body, ()), "merge_subtrees")
+    def inside(stmt: ir.Stmt, path: ListPath, index: int) -> ir.Stmt:
+        """Statement ``index`` of the list at ``path``, its own lists rebuilt (numbered in
+        :func:`ir.body_of` order, as the scan numbered them)."""
+        numbers = itertools.count()
+        return ir.map_bodies(stmt, lambda b: rebuild(b, (*path, (index, next(numbers)))))
+
+    new = ir.rebuild(skill, body=rebuild(skill.body, ()))  # a list of the same items keeps the body
+    return with_skill_body(skill, new.body, "merge_subtrees")

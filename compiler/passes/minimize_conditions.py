@@ -15,7 +15,10 @@ minimisation"), factors the covers, and keeps the smallest of
 when it has fewer nodes than the input.  Every rewrite is checked equivalent
 with pyeda (``Expression.equivalent``, a SAT check) and dropped if it is not.
 Runs of adjacent ``check`` statements in a sequence (``and``) or a fallback
-(``or``) are minimised together.
+(``or``) are minimised together.  In a fallback of guarded branches
+(``sequence { check c; … }``) whose bodies cannot fail, a guard is minimised
+with the earlier guards as don't-cares (:meth:`_Minimizer.ordered_guards`),
+and so is each condition of an ``else if`` chain (:meth:`_Minimizer.else_if_chain`).
 
 **Assumption**: a condition leaf is a pure read of the world within one
 root tick — ticking it has no effect and, ticked twice in a tick, it gives
@@ -28,8 +31,8 @@ when either normal form may exceed :data:`DNF_BUDGET` terms, the condition
 is kept and a note is logged.
 
 **pyeda** (the ``learn`` and ``sim`` extras) is required: without it the pass
-raises :class:`~.rewrite.PassUnavailable` rather than doing less than asked.
-Espresso runs through :func:`skillc.compiler.learning.minimize.minimize`,
+raises :class:`~.errors.PassUnavailable` rather than doing less than asked.
+Espresso runs through :func:`skillc.compiler.logic.minimize`,
 whose result does not depend on earlier Espresso calls in the process, so
 ``-O2`` gives byte-identical output for the same input.
 """
@@ -42,20 +45,16 @@ from collections.abc import Hashable, Sequence
 from typing import Any
 
 from .. import ir
-from ..backends.btcpp_xml import bind_arguments
-from ..typecheck import Scope
+from ..typecheck import Scope, bind_arguments
+from .errors import PassUnavailable
 from .rewrite import (
     Context,
-    PassUnavailable,
     body_context,
     cond_size,
     log,
     map_definitions,
-    same_body,
     scope_of,
-    with_bodies,
-    with_cond,
-    with_skill_body,
+    transform_definition,
 )
 
 ATOM_BUDGET = 16
@@ -90,32 +89,126 @@ class _Minimizer:
         self.memo: dict[ir.Cond, ir.Cond] = {}
 
     # ---- definitions and statements
-    def definition(self, defn: ir.Primitive | ir.Skill) -> ir.Primitive | ir.Skill:
-        if isinstance(defn, ir.Skill):
-            return with_skill_body(defn, self.body(defn.body, Context.SEQUENCE),
-                                   "minimize_conditions")
-        requires = self.cond(defn.requires) if defn.requires is not None else None
-        skip = self.cond(defn.skip_when) if defn.skip_when is not None else None
-        if requires is defn.requires and skip is defn.skip_when:
-            return defn
-        return dataclasses.replace(defn, requires=requires, skip_when=skip)
+    def definition(self, defn: ir.Definition) -> ir.Definition:
+        return transform_definition(defn, self.node, "minimize_conditions")
 
-    def body(self, body: ir.Body, context: Context) -> ir.Body:
-        stmts = [self.stmt(s) for s in body]
+    def node(self, node: ir.Node) -> ir.Node:
+        """A statement or definition, the statements inside it already minimised.
+
+        Only whole conditions are minimised (a statement's, a primitive's), never
+        their sub-expressions on their own: they are left to the transform as they are.
+        """
+        if isinstance(node, ir.Call | ir.Not | ir.And | ir.Or | ir.Const):
+            return node
+        stmt = ir.map_bodies(node, lambda body: self.body(body, body_context(node)))
+        stmt = ir.map_conditions(stmt, self.cond)
+        return self.else_if_chain(stmt) if isinstance(stmt, ir.If) else stmt
+
+    def else_if_chain(self, stmt: ir.If) -> ir.If:
+        """``if c1 {…} else if c2 {…} …``: each later condition with the earlier ones as don't-cares.
+
+        ``c2`` is tested only when ``c1`` was false, in the same tick and with nothing run
+        in between, so any ``g`` with ``g and not c1`` ≡ ``c2 and not c1`` will do.
+        """
+        if stmt.orelse is None or len(stmt.orelse) != 1 or not isinstance(stmt.orelse[0], ir.If):
+            return stmt
+        chain: list[ir.If] = [stmt]
+        while (
+            chain[-1].orelse is not None
+            and len(chain[-1].orelse) == 1
+            and isinstance(chain[-1].orelse[0], ir.If)
+        ):
+            chain.append(chain[-1].orelse[0])
+        conds = [s.cond for s in chain]
+        new_conds = [conds[0], *(self.with_dont_cares(c, conds[:j]) for j, c in enumerate(conds) if j)]
+        if all(a is b for a, b in zip(conds, new_conds, strict=True)):
+            return stmt
+        rebuilt: ir.If | None = None
+        for link, cond in zip(reversed(chain), reversed(new_conds), strict=True):
+            orelse = link.orelse if rebuilt is None else (rebuilt,)
+            rebuilt = dataclasses.replace(link, cond=cond, orelse=orelse)
+        assert rebuilt is not None
+        return rebuilt
+
+    def body(self, body: ir.Body, context: Context) -> ir.Body | list[ir.Stmt]:
+        """A statement list of ``context``: each run of checks minimised as one condition."""
         if context in (Context.SEQUENCE, Context.REACTIVE):
-            stmts = self.merge_checks(stmts, ir.And)
-        elif context in (Context.FALLBACK, Context.REACTIVE_FALLBACK):
-            stmts = self.merge_checks(stmts, ir.Or)
-        return same_body(body, stmts)
+            return self.merge_checks(list(body), ir.And)
+        if context is Context.FALLBACK:
+            return self.ordered_guards(self.merge_checks(list(body), ir.Or))
+        if context is Context.REACTIVE_FALLBACK:
+            return self.merge_checks(list(body), ir.Or)
+        return body
 
-    def stmt(self, stmt: ir.Stmt) -> ir.Stmt:
-        bodies = ir.body_of(stmt)
-        if bodies:
-            context = body_context(stmt)
-            stmt = with_bodies(stmt, tuple(self.body(b, context) for b in bodies))
-        if isinstance(stmt, ir.Check | ir.If | ir.While | ir.Until):
-            stmt = with_cond(stmt, self.cond(stmt.cond))
-        return stmt
+    def ordered_guards(self, stmts: list[ir.Stmt]) -> list[ir.Stmt]:
+        """Guards of a fallback's branches minimised with the earlier guards as don't-cares.
+
+        In ``fallback { sequence { check c1; S1 }, sequence { check c2; S2 }, … }``
+        where ``S1`` can never fail, ``c2`` is tested only when ``c1`` was false in the
+        same tick with nothing run since (had ``c1`` held, ``S1`` would have succeeded,
+        perhaps after running for a while, and the fallback with it).  So ``c2`` may be
+        any ``g`` with ``g and not c1`` ≡ ``c2 and not c1``.  The don't-cares of a guard are
+        the guards of the run of such never-failing branches right before it (a branch
+        that may fail could have changed the world after the earlier guards were read).
+        Each rewrite is checked with pyeda and kept only when it is smaller.
+        """
+        out = list(stmts)
+        earlier: list[ir.Cond] = []
+        for k, stmt in enumerate(stmts):
+            guard = _guard(stmt)
+            if guard is None:
+                earlier = []
+                continue
+            cond, rest = guard
+            if earlier:
+                new = self.with_dont_cares(cond, earlier)
+                if new is not cond:
+                    if isinstance(new, ir.Const) and new.value:
+                        out[k] = (rest[0] if len(rest) == 1 else ir.Sequence(rest)) if rest else ir.Succeed()
+                    else:
+                        check = ir.Check(new, origin=stmt.origin if isinstance(stmt, ir.Check) else _check_origin(stmt))
+                        out[k] = ir.Sequence((check, *rest), origin=stmt.origin) if rest else check
+            if all(map(_never_fails, rest)):
+                earlier.append(cond)
+            else:
+                earlier = []
+        return out
+
+    def with_dont_cares(self, cond: ir.Cond, earlier: list[ir.Cond]) -> ir.Cond:
+        """A smaller ``g`` with ``g and not (e1 or …)`` ≡ ``cond and not (e1 or …)``, else ``cond``."""
+        from pyeda.inter import And, Not, exprvar
+
+        atoms: list[ir.Call] = []
+        index: dict[Hashable, int] = {}
+        for call in (c for part in (cond, *earlier) for c in ir.calls_in_cond(part)):
+            key = self.atom_key(call)
+            if key not in index:
+                index[key] = len(atoms)
+                atoms.append(call)
+        taken = ir.Or(tuple(earlier)) if len(earlier) > 1 else earlier[0]
+        if len(atoms) > ATOM_BUDGET or _terms(cond, True) > DNF_BUDGET or _terms(taken, True) > DNF_BUDGET:
+            return cond
+        variables = [exprvar(_VAR, i) for i in range(len(atoms))]
+        function = self.to_pyeda(cond, index, variables)
+        dc = self.to_pyeda(taken, index, variables)
+        on = And(function, Not(dc))
+        on_cubes, dc_cubes = _cubes(on, len(atoms)), _cubes(dc, len(atoms))
+        if not on_cubes:
+            return cond  # the branch never runs: left to dead_branches
+        from ..logic import minimize
+
+        minimal = minimize(on_cubes, len(atoms), "espresso", dc=dc_cubes)
+        if any(cube.count("-") == len(atoms) for cube in minimal):
+            best: ir.Cond = ir.Const(True)
+        else:
+            terms = [frozenset((i, c == "1") for i, c in enumerate(cube) if c != "-") for cube in minimal]
+            best = _factor(sorted(terms, key=_term_order), atoms, ir.And, ir.Or)
+        if cond_size(best) >= cond_size(cond):
+            return cond
+        if not And(self.to_pyeda(best, index, variables), Not(dc)).equivalent(on):
+            log.info("minimize_conditions: a guard minimised with don't-cares was not equivalent; kept it")
+            return cond
+        return best
 
     def merge_checks(self, stmts: list[ir.Stmt], connective: type[ir.And | ir.Or]) -> list[ir.Stmt]:
         """Minimise each run of adjacent checks as one conjunction (disjunction)."""
@@ -221,6 +314,49 @@ class _Minimizer:
         return And(*parts) if isinstance(cond, ir.And) else Or(*parts)
 
 
+def _guard(stmt: ir.Stmt) -> tuple[ir.Cond, tuple[ir.Stmt, ...]] | None:
+    """``(c, rest)`` of a fallback branch ``check c`` or ``sequence { check c; rest… }``."""
+    if isinstance(stmt, ir.Check):
+        return stmt.cond, ()
+    if isinstance(stmt, ir.Sequence) and stmt.body and isinstance(stmt.body[0], ir.Check):
+        return stmt.body[0].cond, tuple(stmt.body[1:])
+    return None
+
+
+def _check_origin(stmt: ir.Stmt) -> ir.Origin:
+    assert isinstance(stmt, ir.Sequence) and isinstance(stmt.body[0], ir.Check)
+    return stmt.body[0].origin
+
+
+def _never_fails(stmt: ir.Stmt) -> bool:
+    """Whether a statement can only succeed (or run, then succeed)."""
+    if isinstance(stmt, ir.Succeed | ir.ForceSuccess):
+        return True
+    if isinstance(stmt, ir.Check):
+        return isinstance(stmt.cond, ir.Const) and stmt.cond.value
+    if isinstance(stmt, ir.Sequence):
+        return all(map(_never_fails, stmt.body))
+    return False
+
+
+def _cubes(function: Any, n_atoms: int) -> list[str]:
+    """The cubes of a pyeda function's sum of products (``x and not x`` terms dropped)."""
+    dnf = function.to_dnf()
+    if dnf.is_zero():
+        return []
+    if dnf.is_one():
+        return ["-" * n_atoms]
+    cubes: list[str] = []
+    for term in dnf.cover:
+        literals = dict(map(_literal, term))
+        if len(literals) < len(term):
+            continue  # `x and not x`: the term is empty
+        cubes.append("".join(
+            "-" if i not in literals else "1" if literals[i] else "0" for i in range(n_atoms)
+        ))
+    return cubes
+
+
 def _operands(cond: ir.Cond, connective: type[ir.And | ir.Or]) -> list[ir.Cond]:
     return list(cond.operands) if isinstance(cond, connective) else [cond]
 
@@ -243,26 +379,18 @@ def _terms(cond: ir.Cond, positive: bool) -> int:
 def _cover(function: Any, n_atoms: int) -> list[Term] | bool:
     """A minimal cover of a function of atoms ``0 … n_atoms-1`` (True/False for a constant).
 
-    The minimiser is :func:`~skillc.compiler.learning.minimize.minimize` (Espresso), the
+    The minimiser is :func:`~skillc.compiler.logic.minimize` (Espresso), the
     one that ``skillc learn`` uses: its result depends only on the function, not on the
     Espresso calls made before it in the process.
     """
-    from ..learning.minimize import minimize
+    from ..logic import minimize
 
     dnf = function.to_dnf()
     if dnf.is_one():
         return True
     if dnf.is_zero():
         return False
-    cubes: list[str] = []
-    for term in dnf.cover:
-        literals = dict(map(_literal, term))
-        if len(literals) < len(term):
-            continue  # `x and not x`: the term is empty
-        cubes.append("".join(
-            "-" if i not in literals else "1" if literals[i] else "0" for i in range(n_atoms)
-        ))
-    minimal = minimize(cubes, n_atoms, "espresso")
+    minimal = minimize(_cubes(dnf, n_atoms), n_atoms, "espresso")
     if not minimal:
         return False
     if any(cube.count("-") == n_atoms for cube in minimal):

@@ -1,13 +1,15 @@
-"""Helpers the passes share: identity-preserving rebuilding, contexts, sizes, summaries.
+"""Helpers the passes share: contexts, sizes, names, summaries.
 
 Every pass is a pure function ``Program -> Program`` that returns the *same
 object* when it changes nothing, so the pass manager detects the fixpoint
-by identity.  The helpers here keep that promise: they rebuild a node only
-when one of its children is a new object.
+by identity.  The passes rebuild the IR with :func:`skillc.compiler.ir.transform`
+(and :func:`~skillc.compiler.ir.map_bodies`, :func:`~skillc.compiler.ir.rebuild`),
+which keep that promise: a node is rebuilt only when one of its children is
+a new object.
 
 The semantic facts the passes rely on (all from BehaviorTree.CPP 4.10, as
-``shared/BTCPP_V4.md`` §5 and ``docs/runtime.md`` describe it, and under the
-assumptions listed in ``docs/optimiser.md``):
+``docs/btcpp.md`` (standard nodes, ticking) and ``docs/runtime.md`` describe
+it, and under the assumptions listed in ``docs/optimiser.md``):
 
 * a body of several statements runs as a ``Sequence``; so do the bodies of
   decorators, of ``if``/``while`` branches and of ``until``;
@@ -32,25 +34,6 @@ from ..typecheck import Scope, build_scope, reachable
 
 log = logging.getLogger("skillc.compiler.passes")
 """Notes of the passes (budgets exceeded, rewrites refused) go to this logger."""
-
-
-class PassUnavailable(RuntimeError):
-    """A pass that the requested level runs needs a package that is not installed.
-
-    The optimiser never skips such a pass quietly: ``-O2`` without pyeda is an
-    error, not a smaller optimisation.  ``str(error)`` is one line that says
-    what to install, or which level to use instead.
-    """
-
-    def __init__(self, pass_name: str, level: int, package: str, extra: str) -> None:
-        super().__init__(
-            f"-O{level} needs {package} for the {pass_name} pass, and {package} is not "
-            f"installed: pip install 'skillc[{extra}]', or use -O{level - 1}"
-        )
-        self.pass_name = pass_name
-        self.level = level
-        self.package = package
-        self.extra = extra
 
 
 # --------------------------------------------------------------------------- program level
@@ -86,46 +69,41 @@ def emitted_definitions(program: ir.Program, scope: Scope) -> set[str]:
 
 
 def map_definitions(
-    program: ir.Program, fn: Callable[[ir.Primitive | ir.Skill], ir.Primitive | ir.Skill]
+    program: ir.Program, fn: Callable[[ir.Definition], ir.Definition]
 ) -> ir.Program:
     """Apply ``fn`` to every primitive and skill; the same program when nothing changed."""
-    modules = []
-    changed = False
-    for module in program.modules:
-        decls = []
-        module_changed = False
-        for decl in module.decls:
-            new = fn(decl) if isinstance(decl, ir.Primitive | ir.Skill) else decl
-            module_changed |= new is not decl
-            decls.append(new)
-        if module_changed:
-            changed = True
-            modules.append(dataclasses.replace(module, decls=tuple(decls)))
-        else:
-            modules.append(module)
-    if not changed:
-        return program
-    return dataclasses.replace(program, modules=tuple(modules))
+
+    def decl(node: ir.Node) -> ir.Node:
+        return fn(node) if isinstance(node, ir.Primitive | ir.Skill) else node
+
+    return ir.map_children(program, lambda module: ir.map_children(module, decl))
 
 
 def replace_module_decls(
     program: ir.Program, fn: Callable[[ir.Module], tuple[ir.Decl, ...]]
 ) -> ir.Program:
     """Give every module the declarations ``fn`` returns (kept when equal by identity)."""
-    modules = []
-    changed = False
-    for module in program.modules:
-        decls = fn(module)
-        if len(decls) == len(module.decls) and all(
-            a is b for a, b in zip(decls, module.decls, strict=True)
-        ):
-            modules.append(module)
-        else:
-            changed = True
-            modules.append(dataclasses.replace(module, decls=decls))
-    if not changed:
-        return program
-    return dataclasses.replace(program, modules=tuple(modules))
+
+    def module(node: ir.Node) -> ir.Node:
+        assert isinstance(node, ir.Module)
+        return ir.rebuild(node, decls=fn(node))
+
+    return ir.map_children(program, module)
+
+
+def transform_definition(
+    defn: ir.Definition, fn: Callable[[ir.Node], ir.Node], pass_name: str
+) -> ir.Definition:
+    """``defn`` rewritten bottom-up by ``fn`` (:func:`ir.transform`), a skill through
+    :func:`with_skill_body`; ``fn`` must keep a definition a definition of the same kind.
+
+    Calls and parameters reach ``fn`` whole: no pass rewrites an argument on its own."""
+    new = ir.transform(defn, fn, opaque=ir.VALUE_HOLDERS)
+    if isinstance(defn, ir.Skill):
+        assert isinstance(new, ir.Skill)
+        return with_skill_body(defn, new.body, pass_name)
+    assert isinstance(new, ir.Primitive)
+    return new
 
 
 # --------------------------------------------------------------------------- statements
@@ -158,57 +136,14 @@ _CONTEXT_OF: dict[type, Context] = {
 }
 
 
-def body_context(stmt: ir.Stmt) -> Context:
-    """The context of the statement lists directly inside ``stmt``."""
-    return _CONTEXT_OF.get(type(stmt), Context.SEQUENCE)
-
-
-def with_bodies(stmt: ir.Stmt, bodies: tuple[ir.Body, ...]) -> ir.Stmt:
-    """``stmt`` with new inner statement lists (in :func:`ir.body_of` order)."""
-    old = ir.body_of(stmt)
-    if len(old) == len(bodies) and all(a is b for a, b in zip(old, bodies, strict=True)):
-        return stmt
-    if isinstance(stmt, ir.BLOCK_STATEMENTS):
-        return dataclasses.replace(stmt, body=bodies[0])
-    if isinstance(stmt, ir.If):
-        return dataclasses.replace(
-            stmt, then=bodies[0], orelse=bodies[1] if len(bodies) > 1 else None
-        )
-    if isinstance(stmt, ir.While):
-        return dataclasses.replace(
-            stmt, body=bodies[0], orelse=bodies[1] if len(bodies) > 1 else None
-        )
-    if isinstance(stmt, ir.Until):
-        return dataclasses.replace(stmt, body=bodies[0])
-    raise TypeError(f"{type(stmt).__name__} has no statement lists")
-
-
-def with_cond(stmt: ir.Stmt, cond: ir.Cond) -> ir.Stmt:
-    """``stmt`` (a check, if, while or until) with a new condition."""
-    if isinstance(stmt, ir.Check | ir.If | ir.While | ir.Until):
-        return stmt if stmt.cond is cond else dataclasses.replace(stmt, cond=cond)
-    raise TypeError(f"{type(stmt).__name__} has no condition")
+def body_context(node: ir.Node) -> Context:
+    """The context of the statement lists directly inside ``node`` (a skill's body: a sequence)."""
+    return _CONTEXT_OF.get(type(node), Context.SEQUENCE)
 
 
 def as_stmt(body: ir.Body) -> ir.Stmt:
     """One statement that runs like ``body``: itself when alone, else a ``sequence``."""
     return body[0] if len(body) == 1 else ir.Sequence(body)
-
-
-def same_body(a: ir.Body, b: Iterable[ir.Stmt]) -> ir.Body:
-    """``a`` when ``b`` holds the very same statements, else ``b`` as a tuple."""
-    items = tuple(b)
-    if len(items) == len(a) and all(x is y for x, y in zip(a, items, strict=True)):
-        return a
-    return items
-
-
-def map_cond_operands(cond: ir.And | ir.Or, fn: Callable[[ir.Cond], ir.Cond]) -> ir.Cond:
-    """``cond`` with ``fn`` applied to each operand (the same node when none changed)."""
-    operands = tuple(fn(op) for op in cond.operands)
-    if all(a is b for a, b in zip(operands, cond.operands, strict=True)):
-        return cond
-    return dataclasses.replace(cond, operands=operands)
 
 
 # --------------------------------------------------------------------------- sizes
@@ -241,7 +176,15 @@ def stmt_size(stmt: ir.Stmt, child: Callable[[ir.Stmt], int] | None = None) -> i
     if isinstance(stmt, ir.Until):
         return 3 + 2 * cond_size(stmt.cond) + sum(map(size_of, stmt.body))
     if isinstance(stmt, ir.If | ir.While):
-        return 1 + cond_size(stmt.cond) + sum(body_size(b, size_of) for b in ir.body_of(stmt))
+        then = ir.body_of(stmt)[0]
+        orelse = stmt.orelse
+        if orelse is None:
+            orelse_size = 1  # <AlwaysSuccess/>
+        elif len(orelse) == 1 and isinstance(orelse[0], ir.Fail):
+            orelse_size = 0  # `else { fail }`: the two-child form
+        else:
+            orelse_size = body_size(orelse, size_of)
+        return 1 + cond_size(stmt.cond) + body_size(then, size_of) + orelse_size
     if isinstance(
         stmt,
         ir.Sequence
@@ -274,22 +217,12 @@ def definition_size(defn: ir.Primitive | ir.Skill) -> int:
 
 def names_in_cond(cond: ir.Cond) -> list[str]:
     """Bare names passed as arguments inside a condition, left to right."""
-    return [
-        a.value.id for c in ir.calls_in_cond(cond) for a in c.args if isinstance(a.value, ir.Name)
-    ]
+    return [node.id for node in ir.walk(cond) if isinstance(node, ir.Name)]
 
 
 def names_in_stmt(stmt: ir.Stmt) -> list[str]:
     """Bare names a statement uses as values (arguments, ``set`` values), in order."""
-    out: list[str] = []
-    for s in ir.walk_body((stmt,)):
-        if isinstance(s, ir.Call):
-            out.extend(a.value.id for a in s.args if isinstance(a.value, ir.Name))
-        elif isinstance(s, ir.Set) and isinstance(s.value, ir.Name):
-            out.append(s.value.id)
-        for cond in ir.conditions_of(s):
-            out.extend(names_in_cond(cond))
-    return out
+    return [node.id for node in ir.walk(stmt) if isinstance(node, ir.Name)]
 
 
 def set_keys(body: ir.Body) -> set[str]:
@@ -297,17 +230,37 @@ def set_keys(body: ir.Body) -> set[str]:
     return {s.key for s in ir.walk_body(body) if isinstance(s, ir.Set)}
 
 
+def early_uses(body: ir.Body) -> set[str]:
+    """Keys of ``set`` statements in ``body`` that a statement reads textually before any
+    ``set`` of them (the checker reads a skill in that order: cond, then, else)."""
+    keys = set_keys(body)
+    written: set[str] = set()
+    early: set[str] = set()
+    for stmt in ir.walk_body(body):
+        own = [n for cond in ir.conditions_of(stmt) for n in names_in_cond(cond)]
+        if isinstance(stmt, ir.Call | ir.Set):
+            own.extend(names_in_stmt(stmt))
+        early.update(n for n in own if n in keys and n not in written)
+        if isinstance(stmt, ir.Set):
+            written.add(stmt.key)
+    return early
+
+
 def with_skill_body(skill: ir.Skill, body: ir.Body, pass_name: str) -> ir.Skill:
     """``skill`` with a rewritten body, unless the rewrite would change what a name means.
 
     A name is a blackboard reference (``{t}``) only while some ``set t = …``
     in the skill makes ``t`` local; removing the last such statement (say as
-    dead code) would turn later uses into the literal text ``t``.  Such a
-    rewrite is refused with a logged note and the skill is kept.
+    dead code) would turn later uses into the literal text ``t``.  And the
+    checker wants a ``set`` before the first use in the text: a rewrite that
+    moves a use above it (``if not c {set t = …} else {go(t)}`` swapped) would
+    make a program it rejects.  Such rewrites are refused with a logged note
+    and the skill is kept.
     """
     if body is skill.body:
         return skill
-    lost = set_keys(skill.body) - set_keys(body) - {p.name for p in skill.params}
+    params = {p.name for p in skill.params}
+    lost = set_keys(skill.body) - set_keys(body) - params
     if lost:
         used = {n for s in body for n in names_in_stmt(s)}
         if lost & used:
@@ -318,6 +271,15 @@ def with_skill_body(skill: ir.Skill, body: ir.Body, pass_name: str) -> ir.Skill:
                 ", ".join(sorted(lost & used)),
             )
             return skill
+    moved = early_uses(body) - early_uses(skill.body) - params
+    if moved:
+        log.info(
+            "%s: kept `%s`: the rewrite moves a use of %s above its first `set`",
+            pass_name,
+            skill.name,
+            ", ".join(sorted(moved)),
+        )
+        return skill
     return dataclasses.replace(skill, body=body)
 
 
@@ -476,12 +438,10 @@ class Analysis:
     def _branching(self, stmt: ir.If | ir.While) -> Summary:
         branches = [self.body(b, Context.SEQUENCE) for b in ir.body_of(stmt)]
         cond = stmt.cond
-        if isinstance(cond, ir.Const):
-            if cond.value:
-                return branches[0]
-            return branches[1] if len(branches) > 1 else FAILS
         if len(branches) == 1:
-            branches.append(FAILS)
+            branches.append(SUCCEEDS)  # no `else`: the statement succeeds when `cond` fails
+        if isinstance(cond, ir.Const):
+            return branches[0] if cond.value else branches[1]
         return Summary(
             any(b.succeeds for b in branches),
             any(b.fails for b in branches),

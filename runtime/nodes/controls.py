@@ -4,28 +4,61 @@
 after a child that completed on its first tick, when more children remain:
 in BT.CPP every node of a ``Tree`` has a wake-up signal, so the condition
 ``requiresWakeUp()`` always holds.
+
+BT.CPP writes Sequence and Fallback (and their reactive forms) as mirror
+images of one another; here each pair shares one tick loop, parametrised by
+``NEXT``, the child status that moves on to the next child.
 """
 
 from __future__ import annotations
 
+from typing import Any, ClassVar
+
+from ...compiler.btcpp.nodes import BUILTIN_NODES
 from ..ports import ConversionError, convert_literal
 from ..status import Status
-from .base import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, ControlNode, Node, Param, TreeError
+from .base import (
+    FAILURE,
+    IDLE,
+    RUNNING,
+    SKIPPED,
+    SUCCESS,
+    BuildArgs,
+    ControlNode,
+    Node,
+    Param,
+    TreeError,
+)
 
 
-class Sequence(ControlNode):
-    """Ticks children in order; resumes at a RUNNING child; FAILURE resets to the first."""
+class _Ordered(ControlNode):
+    """The one tick loop of Sequence, Fallback and SequenceWithMemory.
 
-    __slots__ = ("idx", "skipped_count")
-    ID = "Sequence"
+    Children are ticked in order, resuming at a RUNNING child.  A child that
+    returns ``NEXT`` moves on to the next one, and when all have, the node
+    returns ``NEXT``; ``STOP`` ends the node with that status and sends it back
+    to the first child.  ``asynch`` (BT.CPP ``make_async``) yields RUNNING
+    after each child that returned NEXT on its first tick.
+    """
 
-    def __init__(self, name: str, path: str, children: list[Node], line: int = 0) -> None:
+    __slots__ = ("asynch", "idx", "next_status", "skipped_count", "stop_status")
+    NEXT: ClassVar[Status]
+    STOP: ClassVar[Status | None]
+    """None: the other completed status ends the node but keeps the index (SequenceWithMemory)."""
+
+    def __init__(
+        self, name: str, path: str, children: list[Node], line: int = 0, asynch: bool = False,
+    ) -> None:
         super().__init__(name, path, children, line)
+        self.asynch = asynch
         self.idx = 0
         self.skipped_count = 0
+        # copies of NEXT and STOP: on CPython 3.11 a slot reads faster than a class attribute
+        self.next_status = self.NEXT
+        self.stop_status = self.STOP
 
     def tick(self) -> Status:
-        """One tick (BT.CPP ``SequenceNode::tick``)."""
+        """One tick (BT.CPP ``SequenceNode``, ``FallbackNode``, ``SequenceWithMemory::tick``)."""
         st = self.status
         if st is IDLE or st is SKIPPED:
             self.skipped_count = 0
@@ -33,14 +66,23 @@ class Sequence(ControlNode):
         children = self.children
         n = len(children)
         idx = self.idx
+        next_status = self.next_status
+        stop_status = self.stop_status
+        asynch = self.asynch
+        # BT.CPP yields when the child's status before its tick was IDLE.  Children from
+        # idx on are IDLE, except that the one at idx may resume from RUNNING.
+        resumed = idx if asynch and idx < n and children[idx].status is RUNNING else -1
         while idx < n:
             st = children[idx].tick()
-            if st is SUCCESS:
+            if st is next_status:
+                if asynch and idx != resumed and idx + 1 < n:
+                    self.idx = idx + 1
+                    return RUNNING
                 idx += 1
             elif st is RUNNING:
                 self.idx = idx
                 return RUNNING
-            elif st is FAILURE:
+            elif st is stop_status:
                 # reset_children(), inlined; children after idx have not been ticked in
                 # this activation, so they are IDLE already
                 for i in range(idx + 1):
@@ -49,13 +91,20 @@ class Sequence(ControlNode):
                         child.halt()
                     child.status = IDLE
                 self.idx = 0
-                self.status = FAILURE
-                return FAILURE
+                self.status = st
+                return st
             elif st is SKIPPED:
                 idx += 1
                 self.skipped_count += 1
-            else:
+            elif st is IDLE:
+                self.idx = idx
                 raise self.idle_child_error()
+            else:  # SequenceWithMemory's FAILURE: keep the index, halt the rest
+                for i in range(idx, n):
+                    self.halt_child(i)
+                self.idx = idx
+                self.status = st
+                return st
         all_skipped = self.skipped_count == n
         for child in children:
             if child.status is RUNNING:
@@ -65,8 +114,8 @@ class Sequence(ControlNode):
         self.skipped_count = 0
         if all_skipped:
             return SKIPPED
-        self.status = SUCCESS
-        return SUCCESS
+        self.status = next_status
+        return next_status
 
     def halt(self) -> None:
         """Halt: back to the first child."""
@@ -75,220 +124,66 @@ class Sequence(ControlNode):
         ControlNode.halt(self)
 
 
-class AsyncSequence(Sequence):
-    """Sequence that yields RUNNING after each child that succeeded on its first tick."""
+class Sequence(_Ordered):
+    """Ticks children in order while they succeed; FAILURE resets to the first child.
+
+    ``Sequence(..., asynch=True)`` is the AsyncSequence (BT.CPP
+    ``SequenceNode(name, make_async)``).
+    """
 
     __slots__ = ()
-    ID = "AsyncSequence"
-
-    def tick(self) -> Status:
-        """One tick (BT.CPP ``SequenceNode::tick`` with ``asynch_``)."""
-        if self.status is IDLE or self.status is SKIPPED:
-            self.skipped_count = 0
-        self.status = RUNNING
-        children = self.children
-        n = len(children)
-        while self.idx < n:
-            child = children[self.idx]
-            prev = child.status
-            st = child.tick()
-            if st is RUNNING:
-                return RUNNING
-            if st is FAILURE:
-                self.reset_children()
-                self.idx = 0
-                self.status = FAILURE
-                return FAILURE
-            if st is SUCCESS:
-                self.idx += 1
-                if prev is IDLE and self.idx < n:
-                    return RUNNING
-            elif st is SKIPPED:
-                self.idx += 1
-                self.skipped_count += 1
-            else:
-                raise self.idle_child_error()
-        all_skipped = self.skipped_count == n
-        self.reset_children()
-        self.idx = 0
-        self.skipped_count = 0
-        if all_skipped:
-            return SKIPPED
-        self.status = SUCCESS
-        return SUCCESS
+    SPEC = BUILTIN_NODES["Sequence"]
+    NEXT = SUCCESS
+    STOP = FAILURE
 
 
-class SequenceWithMemory(ControlNode):
+class Fallback(_Ordered):
+    """Ticks children in order until one succeeds; ``asynch=True`` is the AsyncFallback."""
+
+    __slots__ = ()
+    SPEC = BUILTIN_NODES["Fallback"]
+    NEXT = FAILURE
+    STOP = SUCCESS
+
+
+class SequenceWithMemory(_Ordered):
     """Sequence that keeps its index on FAILURE and yields after each fresh SUCCESS."""
 
-    __slots__ = ("idx", "skipped_count")
-    ID = "SequenceWithMemory"
+    __slots__ = ()
+    SPEC = BUILTIN_NODES["SequenceWithMemory"]
+    NEXT = SUCCESS
+    STOP = None
 
     def __init__(self, name: str, path: str, children: list[Node], line: int = 0) -> None:
-        super().__init__(name, path, children, line)
-        self.idx = 0
-        self.skipped_count = 0
-
-    def tick(self) -> Status:
-        """One tick (BT.CPP ``SequenceWithMemory::tick``)."""
-        children = self.children
-        n = len(children)
-        if self.status is IDLE or self.status is SKIPPED:
-            self.skipped_count = 0
-        self.status = RUNNING
-        while self.idx < n:
-            child = children[self.idx]
-            prev = child.status
-            st = child.tick()
-            if st is RUNNING:
-                return RUNNING
-            if st is FAILURE:
-                for i in range(self.idx, n):
-                    self.halt_child(i)
-                self.status = FAILURE
-                return FAILURE
-            if st is SUCCESS:
-                self.idx += 1
-                if prev is IDLE and self.idx < n:
-                    return RUNNING
-            elif st is SKIPPED:
-                self.idx += 1
-                self.skipped_count += 1
-            else:
-                raise self.idle_child_error()
-        all_skipped = self.skipped_count == n
-        if self.idx == n:
-            self.reset_children()
-            self.idx = 0
-            self.skipped_count = 0
-        if all_skipped:
-            return SKIPPED
-        self.status = SUCCESS
-        return SUCCESS
-
-    # halt(): BT.CPP does not reset the index ("should we add this line of code or not?")
-
-
-class Fallback(ControlNode):
-    """Ticks children in order until one succeeds; resumes at a RUNNING child."""
-
-    __slots__ = ("idx", "skipped_count")
-    ID = "Fallback"
-
-    def __init__(self, name: str, path: str, children: list[Node], line: int = 0) -> None:
-        super().__init__(name, path, children, line)
-        self.idx = 0
-        self.skipped_count = 0
-
-    def tick(self) -> Status:
-        """One tick (BT.CPP ``FallbackNode::tick``)."""
-        st = self.status
-        if st is IDLE or st is SKIPPED:
-            self.skipped_count = 0
-        self.status = RUNNING
-        children = self.children
-        n = len(children)
-        idx = self.idx
-        while idx < n:
-            st = children[idx].tick()
-            if st is FAILURE:
-                idx += 1
-            elif st is RUNNING:
-                self.idx = idx
-                return RUNNING
-            elif st is SUCCESS:
-                # reset_children(); children after idx are IDLE already (see Sequence)
-                for i in range(idx + 1):
-                    child = children[i]
-                    if child.status is RUNNING:
-                        child.halt()
-                    child.status = IDLE
-                self.idx = 0
-                self.status = SUCCESS
-                return SUCCESS
-            elif st is SKIPPED:
-                idx += 1
-                self.skipped_count += 1
-            else:
-                raise self.idle_child_error()
-        all_skipped = self.skipped_count == n
-        for child in children:
-            if child.status is RUNNING:
-                child.halt()
-            child.status = IDLE
-        self.idx = 0
-        self.skipped_count = 0
-        if all_skipped:
-            return SKIPPED
-        self.status = FAILURE
-        return FAILURE
+        super().__init__(name, path, children, line, asynch=True)
 
     def halt(self) -> None:
-        """Halt: back to the first child."""
-        self.idx = 0
-        self.skipped_count = 0
+        """Halt the children; BT.CPP keeps the index ("should we add this line of code or not?")."""
         ControlNode.halt(self)
 
 
-class AsyncFallback(Fallback):
-    """Fallback that yields RUNNING after each child that failed on its first tick."""
+class _Reactive(ControlNode):
+    """The one tick loop of ReactiveSequence and ReactiveFallback.
+
+    Every tick re-ticks the children from the first; a RUNNING child halts all
+    the others; ``NEXT`` moves on, the other completed status ends the node.
+    BT.CPP's throw on several RUNNING children is off.
+    """
 
     __slots__ = ()
-    ID = "AsyncFallback"
+    NEXT: ClassVar[Status]
 
     def tick(self) -> Status:
-        """One tick (BT.CPP ``FallbackNode::tick`` with ``asynch_``)."""
-        if self.status is IDLE or self.status is SKIPPED:
-            self.skipped_count = 0
-        self.status = RUNNING
-        children = self.children
-        n = len(children)
-        while self.idx < n:
-            child = children[self.idx]
-            prev = child.status
-            st = child.tick()
-            if st is RUNNING:
-                return RUNNING
-            if st is SUCCESS:
-                self.reset_children()
-                self.idx = 0
-                self.status = SUCCESS
-                return SUCCESS
-            if st is FAILURE:
-                self.idx += 1
-                if prev is IDLE and self.idx < n:
-                    return RUNNING
-            elif st is SKIPPED:
-                self.idx += 1
-                self.skipped_count += 1
-            else:
-                raise self.idle_child_error()
-        all_skipped = self.skipped_count == n
-        self.reset_children()
-        self.idx = 0
-        self.skipped_count = 0
-        if all_skipped:
-            return SKIPPED
-        self.status = FAILURE
-        return FAILURE
-
-
-class ReactiveSequence(ControlNode):
-    """Re-ticks every child from the first on every tick; RUNNING halts all the others."""
-
-    __slots__ = ()
-    ID = "ReactiveSequence"
-
-    def tick(self) -> Status:
-        """One tick (BT.CPP ``ReactiveSequence::tick``; the multiple-RUNNING throw is off)."""
+        """One tick (BT.CPP ``ReactiveSequence::tick``, ``ReactiveFallback::tick``)."""
         all_skipped = True
         self.status = RUNNING
         children = self.children
+        next_status = self.NEXT
         for index, child in enumerate(children):
             st = child.tick()
             if st is not SKIPPED:
                 all_skipped = False
-            if st is SUCCESS:
+            if st is next_status:
                 continue
             if st is RUNNING:
                 for i, other in enumerate(children):
@@ -297,58 +192,35 @@ class ReactiveSequence(ControlNode):
                             other.halt()
                         other.status = IDLE
                 return RUNNING
-            if st is FAILURE:
-                self.reset_children()
-                self.status = FAILURE
-                return FAILURE
             if st is SKIPPED:
                 self.halt_child(index)
-            else:
+            elif st is IDLE:
                 raise self.idle_child_error()
+            else:  # the other completed status ends the node
+                self.reset_children()
+                self.status = st
+                return st
         self.reset_children()
         if all_skipped:
             return SKIPPED
-        self.status = SUCCESS
-        return SUCCESS
+        self.status = next_status
+        return next_status
 
 
-class ReactiveFallback(ControlNode):
+class ReactiveSequence(_Reactive):
+    """Re-ticks every child from the first on every tick while they succeed."""
+
+    __slots__ = ()
+    SPEC = BUILTIN_NODES["ReactiveSequence"]
+    NEXT = SUCCESS
+
+
+class ReactiveFallback(_Reactive):
     """Re-ticks every child from the first on every tick until one succeeds."""
 
     __slots__ = ()
-    ID = "ReactiveFallback"
-
-    def tick(self) -> Status:
-        """One tick (BT.CPP ``ReactiveFallback::tick``; the multiple-RUNNING throw is off)."""
-        all_skipped = True
-        self.status = RUNNING
-        children = self.children
-        for index, child in enumerate(children):
-            st = child.tick()
-            if st is not SKIPPED:
-                all_skipped = False
-            if st is FAILURE:
-                continue
-            if st is RUNNING:
-                for i, other in enumerate(children):
-                    if i != index:
-                        if other.status is RUNNING:
-                            other.halt()
-                        other.status = IDLE
-                return RUNNING
-            if st is SUCCESS:
-                self.reset_children()
-                self.status = SUCCESS
-                return SUCCESS
-            if st is SKIPPED:
-                self.halt_child(index)
-            else:
-                raise self.idle_child_error()
-        self.reset_children()
-        if all_skipped:
-            return SKIPPED
-        self.status = FAILURE
-        return FAILURE
+    SPEC = BUILTIN_NODES["ReactiveFallback"]
+    NEXT = FAILURE
 
 
 def _threshold(value: int, n: int) -> int:
@@ -360,7 +232,7 @@ class Parallel(ControlNode):
     """Ticks every child that has not completed; succeeds or fails on its thresholds."""
 
     __slots__ = ("completed", "failure_count", "failure_param", "success_count", "success_param")
-    ID = "Parallel"
+    SPEC = BUILTIN_NODES["Parallel"]
 
     def __init__(
         self, name: str, path: str, children: list[Node], success: Param, failure: Param,
@@ -372,6 +244,12 @@ class Parallel(ControlNode):
         self.completed = [False] * len(children)
         self.success_count = 0
         self.failure_count = 0
+
+    @classmethod
+    def build(cls, a: BuildArgs, **options: Any) -> Node:
+        """Make the node with its ``success_count`` and ``failure_count`` ports."""
+        return cls(a.name, a.path, a.children, a.params["success_count"],
+                   a.params["failure_count"], a.line, **options)
 
     def _clear(self) -> None:
         self.completed = [False] * len(self.children)
@@ -432,7 +310,7 @@ class ParallelAll(ControlNode):
     """Ticks the children until all complete; FAILURE when failures reach max_failures."""
 
     __slots__ = ("completed", "failure_count", "max_failures")
-    ID = "ParallelAll"
+    SPEC = BUILTIN_NODES["ParallelAll"]
 
     def __init__(
         self, name: str, path: str, children: list[Node], max_failures: Param, line: int = 0,
@@ -441,6 +319,11 @@ class ParallelAll(ControlNode):
         self.max_failures = max_failures
         self.completed = [False] * len(children)
         self.failure_count = 0
+
+    @classmethod
+    def build(cls, a: BuildArgs, **options: Any) -> Node:
+        """Make the node with its ``max_failures`` port."""
+        return cls(a.name, a.path, a.children, a.params["max_failures"], a.line, **options)
 
     def tick(self) -> Status:
         """One tick (BT.CPP ``ParallelAllNode::tick``)."""
@@ -488,7 +371,7 @@ class IfThenElse(ControlNode):
     """Child 0 is the condition, evaluated once; then child 1 (SUCCESS) or child 2."""
 
     __slots__ = ("child_idx",)
-    ID = "IfThenElse"
+    SPEC = BUILTIN_NODES["IfThenElse"]
 
     def __init__(self, name: str, path: str, children: list[Node], line: int = 0) -> None:
         super().__init__(name, path, children, line)
@@ -534,7 +417,7 @@ class WhileDoElse(ControlNode):
     """Reactive if/else: the condition is ticked on every tick."""
 
     __slots__ = ()
-    ID = "WhileDoElse"
+    SPEC = BUILTIN_NODES["WhileDoElse"]
 
     def tick(self) -> Status:
         """One tick (BT.CPP ``WhileDoElseNode::tick``)."""
@@ -568,10 +451,13 @@ class WhileDoElse(ControlNode):
 
 
 class Switch(ControlNode):
-    """SwitchN: ticks the child whose ``case_i`` equals ``variable``; the last is the default."""
+    """SwitchN: ticks the child whose ``case_i`` equals ``variable``; the last is the default.
+
+    BT.CPP's ``SwitchNode<N>`` is a template; its instances are :data:`SWITCHES`.
+    """
 
     __slots__ = ("cases", "running_child", "variable")
-    ID = "Switch"
+    CASES: ClassVar[int] = 0
 
     def __init__(
         self, name: str, path: str, children: list[Node], variable: Param, cases: list[Param],
@@ -581,6 +467,12 @@ class Switch(ControlNode):
         self.variable = variable
         self.cases = cases
         self.running_child = -1
+
+    @classmethod
+    def build(cls, a: BuildArgs, **options: Any) -> Node:
+        """Make the node with its ``variable`` and ``case_1`` … ``case_N`` ports."""
+        cases = [a.params[f"case_{i}"] for i in range(1, cls.CASES + 1)]
+        return cls(a.name, a.path, a.children, a.params["variable"], cases, a.line, **options)
 
     @staticmethod
     def _matches(variable: str, case: str) -> bool:
@@ -636,3 +528,13 @@ class Switch(ControlNode):
         """Halt: forget the running branch."""
         self.running_child = -1
         ControlNode.halt(self)
+
+
+def _switch(n: int) -> type[Switch]:
+    attrs = {"__slots__": (), "__doc__": f"Switch{n}: {n} cases and a default child.",
+             "__module__": __name__, "SPEC": BUILTIN_NODES[f"Switch{n}"], "CASES": n}
+    return type(f"Switch{n}", (Switch,), attrs)
+
+
+SWITCHES: tuple[type[Switch], ...] = tuple(_switch(n) for n in range(2, 7))
+"""Switch2 … Switch6."""

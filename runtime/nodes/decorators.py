@@ -1,16 +1,18 @@
 """Decorator nodes, following BehaviorTree.CPP 4.10 ``src/decorators/*.cpp``.
 
-Timers (Timeout, Delay) run on the world's *simulated* clock: a BT.CPP timer
-thread that fires between two ticks becomes a check, at the start of a tick,
-of whether ``msec`` simulated milliseconds have passed since the timer was
-started.  ``DecoratorNode::executeTick`` also resets a completed child; every
-decorator here already resets its child when the child completes, so that
-step has no effect and is left out.
+Timers (Timeout, Delay) run on the world's *simulated* clock (:class:`SimTimer`):
+a BT.CPP timer thread that fires between two ticks becomes a check, at the
+start of a tick, of whether ``msec`` simulated milliseconds have passed since
+the timer was started.  ``DecoratorNode::executeTick`` also resets a completed
+child; every decorator here already resets its child when the child completes,
+so that step has no effect and is left out.
 """
 
 from __future__ import annotations
 
-from ..errors import TreeError
+from typing import Any, ClassVar
+
+from ...compiler.btcpp.nodes import BUILTIN_NODES, SUBTREE
 from ..status import Status
 from .base import (
     FAILURE,
@@ -18,20 +20,20 @@ from .base import (
     RUNNING,
     SKIPPED,
     SUCCESS,
+    BuildArgs,
     Context,
     DecoratorNode,
     Node,
     Param,
+    SimTimer,
 )
-
-_EPS = 1e-9
 
 
 class Inverter(DecoratorNode):
     """Swaps SUCCESS and FAILURE; RUNNING and SKIPPED pass through."""
 
     __slots__ = ()
-    ID = "Inverter"
+    SPEC = BUILTIN_NODES["Inverter"]
 
     def tick(self) -> Status:
         """One tick."""
@@ -54,17 +56,14 @@ class Inverter(DecoratorNode):
             return RUNNING
         if st is SKIPPED:
             return SKIPPED
-        raise self._idle_error()
-
-    def _idle_error(self) -> Exception:
-        return TreeError(f"[{self.path}]: A children should not return IDLE")
+        raise self.idle_child_error()
 
 
 class ForceSuccess(DecoratorNode):
     """A completed child becomes SUCCESS."""
 
     __slots__ = ()
-    ID = "ForceSuccess"
+    SPEC = BUILTIN_NODES["ForceSuccess"]
     RESULT = SUCCESS
 
     def tick(self) -> Status:
@@ -83,7 +82,7 @@ class ForceFailure(ForceSuccess):
     """A completed child becomes FAILURE."""
 
     __slots__ = ()
-    ID = "ForceFailure"
+    SPEC = BUILTIN_NODES["ForceFailure"]
     RESULT = FAILURE
 
 
@@ -91,7 +90,7 @@ class KeepRunningUntilFailure(DecoratorNode):
     """Child SUCCESS → reset it and return RUNNING; child FAILURE → FAILURE."""
 
     __slots__ = ()
-    ID = "KeepRunningUntilFailure"
+    SPEC = BUILTIN_NODES["KeepRunningUntilFailure"]
 
     def tick(self) -> Status:
         """One tick (a SKIPPED child leaves it RUNNING, as in BT.CPP)."""
@@ -106,47 +105,64 @@ class KeepRunningUntilFailure(DecoratorNode):
         return RUNNING
 
 
-class Repeat(DecoratorNode):
-    """Repeat the child ``num_cycles`` times (-1: forever); yields between cycles."""
+class _Loop(DecoratorNode):
+    """The one tick loop of Repeat and RetryUntilSuccessful (BT.CPP writes it twice).
 
-    __slots__ = ("count", "num_cycles")
-    ID = "Repeat"
+    A child that returns ``AGAIN`` counts one cycle and is ticked again, until
+    ``limit`` cycles (-1: forever), yielding between cycles; the other
+    completed status ends the loop with it.  After the last cycle the node
+    returns ``AGAIN``.
+    """
 
-    def __init__(self, name: str, path: str, child: Node, num_cycles: Param, line: int = 0) -> None:
+    __slots__ = ("count", "limit")
+    AGAIN: ClassVar[Status]
+    REREAD: ClassVar[bool] = False
+    """Read the limit again after each cycle (BT.CPP's RetryNode does, "in case it changed")."""
+    PORT: ClassVar[str]
+
+    def __init__(self, name: str, path: str, child: Node, limit: Param, line: int = 0) -> None:
         super().__init__(name, path, child, line)
-        self.num_cycles = num_cycles
+        self.limit = limit
         self.count = 0
 
+    @classmethod
+    def build(cls, a: BuildArgs, **options: Any) -> Node:
+        """Make the node with its count port."""
+        return cls(a.name, a.path, a.children[0], a.params[cls.PORT], a.line, **options)
+
     def tick(self) -> Status:
-        """One tick (BT.CPP ``RepeatNode::tick``)."""
-        num_cycles = self.num_cycles.get(self.path)
-        do_loop = self.count < num_cycles or num_cycles == -1
+        """One tick (BT.CPP ``RepeatNode::tick``, ``RetryNode::tick``)."""
+        limit = self.limit.get(self.path)
+        do_loop = self.count < limit or limit == -1
         self.status = RUNNING
         child = self.child
+        again = self.AGAIN
         while do_loop:
             prev = child.status
             st = child.tick()
-            if st is SUCCESS:
+            if st is again:
                 self.count += 1
-                do_loop = self.count < num_cycles or num_cycles == -1
+                if self.REREAD:
+                    limit = self.limit.get(self.path)
+                do_loop = self.count < limit or limit == -1
                 self.reset_child()
                 if prev is IDLE and do_loop:
                     return RUNNING
-            elif st is FAILURE:
-                self.count = 0
-                self.reset_child()
-                self.status = FAILURE
-                return FAILURE
             elif st is RUNNING:
                 return RUNNING
             elif st is SKIPPED:
                 self.reset_child()
                 return SKIPPED
-            else:
-                raise TreeError(f"[{self.path}]: A children should not return IDLE")
+            elif st is IDLE:
+                raise self.idle_child_error()
+            else:  # the other completed status ends the loop
+                self.count = 0
+                self.reset_child()
+                self.status = st
+                return st
         self.count = 0
-        self.status = SUCCESS
-        return SUCCESS
+        self.status = again
+        return again
 
     def halt(self) -> None:
         """Halt: the count starts again."""
@@ -154,83 +170,84 @@ class Repeat(DecoratorNode):
         DecoratorNode.halt(self)
 
 
-class RetryUntilSuccessful(DecoratorNode):
-    """Retry a failing child up to ``num_attempts`` times (-1: forever)."""
+class Repeat(_Loop):
+    """Repeat a succeeding child ``num_cycles`` times (-1: forever); FAILURE ends it."""
 
-    __slots__ = ("count", "num_attempts")
-    ID = "RetryUntilSuccessful"
-
-    def __init__(
-        self, name: str, path: str, child: Node, num_attempts: Param, line: int = 0,
-    ) -> None:
-        super().__init__(name, path, child, line)
-        self.num_attempts = num_attempts
-        self.count = 0
-
-    def tick(self) -> Status:
-        """One tick (BT.CPP ``RetryNode::tick``)."""
-        max_attempts = self.num_attempts.get(self.path)
-        do_loop = self.count < max_attempts or max_attempts == -1
-        self.status = RUNNING
-        child = self.child
-        while do_loop:
-            prev = child.status
-            st = child.tick()
-            if st is SUCCESS:
-                self.count = 0
-                self.reset_child()
-                self.status = SUCCESS
-                return SUCCESS
-            if st is FAILURE:
-                self.count += 1
-                max_attempts = self.num_attempts.get(self.path)
-                do_loop = self.count < max_attempts or max_attempts == -1
-                self.reset_child()
-                if prev is IDLE and do_loop:
-                    return RUNNING
-            elif st is RUNNING:
-                return RUNNING
-            elif st is SKIPPED:
-                self.reset_child()
-                return SKIPPED
-            else:
-                raise TreeError(f"[{self.path}]: A children should not return IDLE")
-        self.count = 0
-        self.status = FAILURE
-        return FAILURE
-
-    def halt(self) -> None:
-        """Halt: the attempts start again."""
-        self.count = 0
-        DecoratorNode.halt(self)
+    __slots__ = ()
+    SPEC = BUILTIN_NODES["Repeat"]
+    PORT = "num_cycles"
+    AGAIN = SUCCESS
 
 
-class Timeout(DecoratorNode):
-    """Halt a child still RUNNING ``msec`` simulated milliseconds after the first tick."""
+class RetryUntilSuccessful(_Loop):
+    """Retry a failing child up to ``num_attempts`` times (-1: forever); SUCCESS ends it."""
 
-    __slots__ = ("armed", "ctx", "msec", "start_time", "started")
-    ID = "Timeout"
+    __slots__ = ()
+    SPEC = BUILTIN_NODES["RetryUntilSuccessful"]
+    PORT = "num_attempts"
+    AGAIN = FAILURE
+    REREAD = True
+
+
+class _Timed(DecoratorNode):
+    """A decorator with a timer started at its first tick (Timeout, Delay)."""
+
+    __slots__ = ("msec", "started", "timer")
+    PORT: ClassVar[str]
 
     def __init__(
         self, name: str, path: str, child: Node, msec: Param, ctx: Context, line: int = 0,
     ) -> None:
         super().__init__(name, path, child, line)
         self.msec = msec
-        self.ctx = ctx
+        self.timer = SimTimer(ctx.now)
         self.started = False
+
+    @classmethod
+    def build(cls, a: BuildArgs, **options: Any) -> Node:
+        """Make the node with its duration port and the run's clock."""
+        return cls(a.name, a.path, a.children[0], a.params[cls.PORT], a.ctx, a.line, **options)
+
+    def _start(self) -> None:
+        self.started = True
+        self.status = RUNNING
+        self.timer.start()
+
+    def _tick_child(self) -> Status:
+        """Tick the child; when it completes, the timer is off and this node takes its status."""
+        st = self.child.tick()
+        if st is SUCCESS or st is FAILURE:
+            self.started = False
+            self.reset_child()
+            self.status = st
+        return st
+
+    def halt(self) -> None:
+        """Halt: cancel the timer."""
+        self.started = False
+        DecoratorNode.halt(self)
+
+
+class Timeout(_Timed):
+    """Halt a child still RUNNING ``msec`` simulated milliseconds after the first tick."""
+
+    __slots__ = ("armed",)
+    SPEC = BUILTIN_NODES["Timeout"]
+    PORT = "msec"
+
+    def __init__(
+        self, name: str, path: str, child: Node, msec: Param, ctx: Context, line: int = 0,
+    ) -> None:
+        super().__init__(name, path, child, msec, ctx, line)
         self.armed = False
-        self.start_time = 0.0
 
     def tick(self) -> Status:
         """One tick (BT.CPP ``TimeoutNode::tick`` on the simulated clock)."""
         msec = self.msec.get(self.path)
-        now = self.ctx.now()
         if not self.started:
-            self.started = True
-            self.status = RUNNING
-            self.start_time = now
+            self._start()
             self.armed = msec > 0
-        elif self.armed and (now - self.start_time) * 1000.0 >= msec - _EPS:
+        elif self.armed and self.timer.fired(msec):
             # The timer fired (once) between the previous tick and this one: it halts
             # the child if the child is RUNNING, and this tick returns FAILURE.
             self.armed = False
@@ -240,72 +257,52 @@ class Timeout(DecoratorNode):
                 self.started = False
                 self.status = FAILURE
                 return FAILURE
-        st = self.child.tick()
+        st = self._tick_child()
         if st is SUCCESS or st is FAILURE:
-            self.started = False
             self.armed = False
-            self.reset_child()
-            self.status = st
         return st
 
     def halt(self) -> None:
         """Halt: cancel the timer."""
-        self.started = False
         self.armed = False
-        DecoratorNode.halt(self)
+        _Timed.halt(self)
 
 
-class Delay(DecoratorNode):
+class Delay(_Timed):
     """Return RUNNING for ``delay_msec`` simulated milliseconds, then tick the child."""
 
-    __slots__ = ("ctx", "msec", "start_time", "started")
-    ID = "Delay"
-
-    def __init__(
-        self, name: str, path: str, child: Node, msec: Param, ctx: Context, line: int = 0,
-    ) -> None:
-        super().__init__(name, path, child, line)
-        self.msec = msec
-        self.ctx = ctx
-        self.started = False
-        self.start_time = 0.0
+    __slots__ = ()
+    SPEC = BUILTIN_NODES["Delay"]
+    PORT = "delay_msec"
 
     def tick(self) -> Status:
         """One tick (BT.CPP ``DelayNode::tick`` on the simulated clock)."""
         msec = self.msec.get(self.path)
-        now = self.ctx.now()
         if not self.started:
             # The timer starts; it fires between ticks, at the earliest before the next one.
-            self.started = True
-            self.status = RUNNING
-            self.start_time = now
+            self._start()
             return RUNNING
-        if (now - self.start_time) * 1000.0 >= msec - _EPS:
-            st = self.child.tick()
-            if st is SUCCESS or st is FAILURE:
-                self.started = False
-                self.reset_child()
-                self.status = st
-            return st
+        if self.timer.fired(msec):
+            return self._tick_child()
         return RUNNING
-
-    def halt(self) -> None:
-        """Halt: cancel the timer."""
-        self.started = False
-        DecoratorNode.halt(self)
 
 
 class RunOnce(DecoratorNode):
     """Tick the child until it completes once; afterwards SKIPPED (or the first result)."""
 
     __slots__ = ("done", "result", "then_skip")
-    ID = "RunOnce"
+    SPEC = BUILTIN_NODES["RunOnce"]
 
     def __init__(self, name: str, path: str, child: Node, then_skip: Param, line: int = 0) -> None:
         super().__init__(name, path, child, line)
         self.then_skip = then_skip
         self.done = False
         self.result = IDLE
+
+    @classmethod
+    def build(cls, a: BuildArgs, **options: Any) -> Node:
+        """Make the node with its ``then_skip`` port."""
+        return cls(a.name, a.path, a.children[0], a.params["then_skip"], a.line, **options)
 
     def tick(self) -> Status:
         """One tick (BT.CPP ``RunOnceNode::tick``)."""
@@ -329,7 +326,7 @@ class SubTree(DecoratorNode):
     """A ``<SubTree>`` instance: its child is the root of the called tree."""
 
     __slots__ = ("blackboard", "tree_id")
-    ID = "SubTree"
+    ID = SUBTREE
 
     def __init__(
         self, name: str, path: str, child: Node, tree_id: str, blackboard: object, line: int = 0,

@@ -15,21 +15,37 @@ An exception raised by the world, an invalid returned status or an input that
 cannot be read makes the leaf return FAILURE; the message, with the node's path,
 goes to the run's messages (and to the trace when tracing is on).
 
-Tracing lives in separate subclasses (``Traced*``), installed by the loader
-only when tracing is on, so the plain classes pay nothing for it.
+Tracing lives in separate subclasses (``Traced*``, one tick for both),
+installed by the loader only when tracing is on, so the plain classes pay
+nothing for it.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from types import MappingProxyType
-from typing import Any
+from typing import Any, ClassVar
 
+from ...compiler.btcpp.nodes import BUILTIN_NODES
 from ..blackboard import EMPTY, Blackboard, Entry
 from ..ports import COERCE, ConversionError, kind_of
 from ..status import Status
 from ..worlds.base import Leaf
-from .base import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Context, Node, Param, TreeError
+from .base import (
+    FAILURE,
+    HALTED,
+    IDLE,
+    RUNNING,
+    SKIPPED,
+    SUCCESS,
+    BuildArgs,
+    Context,
+    Node,
+    Param,
+    SimTimer,
+    TraceError,
+    TreeError,
+)
 
 NO_INPUTS: Mapping[str, Any] = MappingProxyType({})
 
@@ -183,127 +199,49 @@ class ConditionLeaf(WorldLeaf):
         return self._bad_status(new)
 
 
-HALTED = "HALTED"
+class _Traced(WorldLeaf):
+    """The one traced tick of actions and conditions: it records every call into the world.
 
-
-class TraceError:
-    """A trace entry for a leaf that failed with an error."""
-
-    __slots__ = ("inputs", "leaf_id", "message")
-
-    def __init__(self, leaf_id: str, inputs: dict[str, Any], message: str) -> None:
-        self.leaf_id = leaf_id
-        self.inputs = inputs
-        self.message = message
-
-
-class _TracedMixin:
-    """Trace entries for leaf errors and halts (the traced ticks are in the subclasses).
-
-    The raw trace is a flat list, so that a traced tick allocates nothing: the
-    tree appends the tick number (an int) before each root tick; a traced leaf
-    appends itself, then its status (or ``"HALTED"``), then — only for a leaf
-    with blackboard inputs — the inputs it read; an error is one
-    :class:`TraceError`.  :meth:`Context.trace` turns this into JSON objects.
+    The entries go into the run's raw trace (see :class:`~.base.Context`).
+    ``STATEFUL`` tells the two apart: an action calls ``on_running`` while
+    RUNNING and returns a held SUCCESS or FAILURE again; a condition calls
+    ``on_start`` on every tick and may not return RUNNING.
     """
 
-    __slots__ = ()
-
-    def _trace_failure(self: Any, message: str, inputs: Mapping[str, Any] | None) -> Status:
-        self._append(TraceError(self.leaf_id, dict(inputs) if inputs is not None else {},
-                                message))
-        return self._error(message)  # type: ignore[no-any-return]
-
-    def halt(self: Any) -> None:
-        """Halt, recording a HALTED line in the trace."""
-        append = self._append
-        append(self)
-        append(HALTED)
-        WorldLeaf.halt(self)
-
-
-def _init_traced(leaf: Any) -> None:
-    records = leaf.ctx.records
-    assert records is not None, "a traced leaf needs a tracing Context"
-    leaf._append = records.append
-    leaf._plain = dict(leaf.static) if leaf.static is not None else None
-
-
-class TracedActionLeaf(_TracedMixin, ActionLeaf):
-    """ActionLeaf that records every call into the world in the trace."""
-
-    __slots__ = ("_append", "_plain")
+    __slots__ = ("_append",)
     _append: Callable[[object], None]
-    _plain: dict[str, Any] | None
+    STATEFUL: ClassVar[bool]
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
-        _init_traced(self)
+        records = self.ctx.records
+        assert records is not None, "a traced leaf needs a tracing Context"
+        self._append = records.append
 
     def tick(self) -> Status:
         """One tick, traced."""
         st = self.status
         if st is IDLE:
             fn = self.on_start
-        elif st is RUNNING:
+        elif st is RUNNING:  # only an action gets here: a condition is never RUNNING
             fn = self.on_running
+        elif self.STATEFUL:
+            return st  # completed and not reset by the parent: BT.CPP returns it again
         else:
-            return st
-        static = self.static
-        if static is not None:
-            try:
-                new = fn(static)
-            except Exception as exc:
-                return self._trace_failure(self._exception_message(exc), static)
-            if new is SUCCESS or new is FAILURE or new is RUNNING or new is SKIPPED:
-                if new is not SKIPPED:
-                    self.status = new
-                append = self._append
-                append(self)
-                append(new)
-                return new
-            return self._trace_failure(self._status_message(new), static)
-        inputs = None
-        try:
-            inputs = _read_inputs(self.dyn)
-            new = fn(inputs)
-        except Exception as exc:
-            return self._trace_failure(self._exception_message(exc), inputs)
-        if new is SUCCESS or new is FAILURE or new is RUNNING or new is SKIPPED:
-            if new is not SKIPPED:
-                self.status = new
-            append = self._append
-            append(self)
-            append(new)
-            append(inputs)
-            return new
-        return self._trace_failure(self._status_message(new), inputs)
-
-
-class TracedConditionLeaf(_TracedMixin, ConditionLeaf):
-    """ConditionLeaf that records every evaluation in the trace."""
-
-    __slots__ = ("_append", "_plain")
-    _append: Callable[[object], None]
-    _plain: dict[str, Any] | None
-
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
-        super().__init__(*args, **kwargs)
-        _init_traced(self)
-
-    def tick(self) -> Status:
-        """One tick, traced."""
+            fn = self.on_start
         static = self.static
         inputs: Mapping[str, Any] | None = static
         try:
             if static is None:
                 inputs = _read_inputs(self.dyn)
-                new = self.on_start(inputs)
+                new = fn(inputs)
             else:
-                new = self.on_start(static)
+                new = fn(static)
         except Exception as exc:
             return self._trace_failure(self._exception_message(exc), inputs)
-        if new is SUCCESS or new is FAILURE or new is SKIPPED:
+        if new is SUCCESS or new is FAILURE or new is SKIPPED or (
+            new is RUNNING and self.STATEFUL
+        ):
             if new is not SKIPPED:
                 self.status = new
             append = self._append
@@ -314,6 +252,32 @@ class TracedConditionLeaf(_TracedMixin, ConditionLeaf):
             return new
         return self._trace_failure(self._status_message(new), inputs)
 
+    def _trace_failure(self, message: str, inputs: Mapping[str, Any] | None) -> Status:
+        self._append(TraceError(self.leaf_id, dict(inputs) if inputs is not None else {},
+                                message))
+        return self._error(message)
+
+    def halt(self) -> None:
+        """Halt, recording a HALTED entry in the trace."""
+        append = self._append
+        append(self)
+        append(HALTED)
+        WorldLeaf.halt(self)
+
+
+class TracedActionLeaf(_Traced, ActionLeaf):
+    """ActionLeaf that records every call into the world in the trace."""
+
+    __slots__ = ()
+    STATEFUL = True
+
+
+class TracedConditionLeaf(_Traced, ConditionLeaf):
+    """ConditionLeaf that records every evaluation in the trace."""
+
+    __slots__ = ()
+    STATEFUL = False
+
 
 # --------------------------------------------------------------------------- builtins
 
@@ -322,7 +286,7 @@ class AlwaysSuccess(Node):
     """Returns SUCCESS."""
 
     __slots__ = ()
-    ID = "AlwaysSuccess"
+    SPEC = BUILTIN_NODES["AlwaysSuccess"]
 
     def tick(self) -> Status:
         """One tick."""
@@ -334,7 +298,7 @@ class AlwaysFailure(Node):
     """Returns FAILURE."""
 
     __slots__ = ()
-    ID = "AlwaysFailure"
+    SPEC = BUILTIN_NODES["AlwaysFailure"]
 
     def tick(self) -> Status:
         """One tick."""
@@ -346,7 +310,7 @@ class SetBlackboard(Node):
     """Copy a literal, or another entry's value, into the entry named by ``output_key``."""
 
     __slots__ = ("blackboard", "output_key", "value_entry", "value_literal")
-    ID = "SetBlackboard"
+    SPEC = BUILTIN_NODES["SetBlackboard"]
 
     def __init__(
         self, name: str, path: str, blackboard: Blackboard, output_key: Param,
@@ -357,6 +321,14 @@ class SetBlackboard(Node):
         self.output_key = output_key
         self.value_literal = value_literal
         self.value_entry = value_entry
+
+    @classmethod
+    def build(cls, a: BuildArgs, **options: Any) -> Node:
+        """Make the node: ``value`` is a literal, or an entry to copy from."""
+        value_entry = a.entries.get("value")
+        value_literal = None if value_entry is not None else a.raw["value"]
+        return cls(a.name, a.path, a.blackboard, a.params["output_key"], value_literal,
+                   value_entry, a.line, **options)
 
     def tick(self) -> Status:
         """One tick (BT.CPP ``SetBlackboardNode::tick``, quirk Q2 included)."""
@@ -400,13 +372,18 @@ class UnsetBlackboard(Node):
     """Empty the entry named by ``key``."""
 
     __slots__ = ("blackboard", "key")
-    ID = "UnsetBlackboard"
+    SPEC = BUILTIN_NODES["UnsetBlackboard"]
 
     def __init__(self, name: str, path: str, blackboard: Blackboard, key: Param,
                  line: int = 0) -> None:
         super().__init__(name, path, line)
         self.blackboard = blackboard
         self.key = key
+
+    @classmethod
+    def build(cls, a: BuildArgs, **options: Any) -> Node:
+        """Make the node with its ``key`` port."""
+        return cls(a.name, a.path, a.blackboard, a.params["key"], a.line, **options)
 
     def tick(self) -> Status:
         """One tick."""
@@ -418,14 +395,18 @@ class UnsetBlackboard(Node):
 class Sleep(Node):
     """RUNNING until ``msec`` simulated milliseconds have passed, then SUCCESS."""
 
-    __slots__ = ("ctx", "msec", "start_time")
-    ID = "Sleep"
+    __slots__ = ("msec", "timer")
+    SPEC = BUILTIN_NODES["Sleep"]
 
     def __init__(self, name: str, path: str, msec: Param, ctx: Context, line: int = 0) -> None:
         super().__init__(name, path, line)
         self.msec = msec
-        self.ctx = ctx
-        self.start_time = 0.0
+        self.timer = SimTimer(ctx.now)
+
+    @classmethod
+    def build(cls, a: BuildArgs, **options: Any) -> Node:
+        """Make the node with its ``msec`` port and the run's clock."""
+        return cls(a.name, a.path, a.params["msec"], a.ctx, a.line, **options)
 
     def tick(self) -> Status:
         """One tick (StatefulActionNode: onStart / onRunning)."""
@@ -434,12 +415,11 @@ class Sleep(Node):
             if self.msec.get(self.path) <= 0:
                 self.status = SUCCESS
                 return SUCCESS
-            self.start_time = self.ctx.now()
+            self.timer.start()
             self.status = RUNNING
             return RUNNING
         if st is RUNNING:
-            elapsed_ms = (self.ctx.now() - self.start_time) * 1000.0
-            if elapsed_ms >= self.msec.get(self.path) - 1e-9:
+            if self.timer.fired(self.msec.get(self.path)):
                 self.status = SUCCESS
                 return SUCCESS
             return RUNNING

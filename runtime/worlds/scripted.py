@@ -15,13 +15,18 @@ through its own copy of the list: tick ``k`` of that instance (``on_start`` and
 
 The world implements exactly the leaves it is given (the file's
 ``<TreeNodesModel>`` Action and Condition entries); a condition cannot be
-scripted RUNNING.  Simulated time advances by ``tick_period`` per root tick.
+scripted RUNNING.  A line for a leaf the tree does not have is ignored with a
+warning (:attr:`ScriptedWorld.warnings`): outcome files outlive edits of the
+tree, say a minimised tree that no longer tests a condition.  A leaf ID that
+looks like a misspelt leaf of the tree (``move_too`` for ``move_to``) is an
+error with a hint instead.  Simulated time advances by ``tick_period`` per root tick.
 """
 
 from __future__ import annotations
 
+import difflib
 import re
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -34,6 +39,9 @@ _ALLOWED = {"SUCCESS": Status.SUCCESS, "FAILURE": Status.FAILURE, "RUNNING": Sta
             "SKIPPED": Status.SKIPPED}
 _MAX_REPEAT = 1_000_000
 _SUCCESS = Status.SUCCESS  # a module constant: Status.SUCCESS costs an enum-class lookup
+TYPO_CUTOFF = 0.75
+"""How alike (difflib's ratio, ignoring case) an unknown leaf ID and a leaf of the tree must be
+for the ID to count as a misspelling of it (an error) rather than a leaf the tree lost (a warning)."""
 
 
 class OutcomesError(WorldError):
@@ -52,6 +60,13 @@ class OutcomesError(WorldError):
 
 def parse_outcomes(text: str, source: str = "<outcomes>") -> dict[str, tuple[Status, ...]]:
     """Parse an outcomes file into ``{leaf ID: statuses}`` (raises OutcomesError)."""
+    return parse_outcome_lines(text, source)[0]
+
+
+def parse_outcome_lines(
+    text: str, source: str = "<outcomes>"
+) -> tuple[dict[str, tuple[Status, ...]], dict[str, int]]:
+    """:func:`parse_outcomes`, and the line number of each leaf ID."""
     table: dict[str, tuple[Status, ...]] = {}
     lines: dict[str, int] = {}
     for number, raw in enumerate(text.splitlines(), start=1):
@@ -81,7 +96,14 @@ def parse_outcomes(text: str, source: str = "<outcomes>") -> dict[str, tuple[Sta
             statuses.extend([status] * count)
         table[leaf_id] = tuple(statuses)
         lines[leaf_id] = number
-    return table
+    return table, lines
+
+
+def misspelt_leaf(leaf_id: str, leaves: Iterable[str]) -> str | None:
+    """The leaf of ``leaves`` that ``leaf_id`` looks like a misspelling of, if any."""
+    by_folded = {leaf.lower(): leaf for leaf in sorted(leaves)}
+    close = difflib.get_close_matches(leaf_id.lower(), by_folded, n=1, cutoff=TYPO_CUTOFF)
+    return by_folded[close[0]] if close else None
 
 
 class _Succeed:
@@ -135,6 +157,7 @@ class ScriptedWorld:
         seed: int = 0,
         tick_period: float = 0.01,
         outcomes_source: str = "<outcomes>",
+        outcome_lines: Mapping[str, int] | None = None,
     ) -> None:
         self.tick_period = tick_period
         self.seed = seed
@@ -142,13 +165,30 @@ class ScriptedWorld:
         self._outcomes = dict(outcomes or {})
         self._ticks = 0
         self._succeed = _Succeed()
-        for leaf_id, statuses in self._outcomes.items():
+        self.warnings: list[str] = []
+        """``file:line: warning: …`` for each outcomes line naming a leaf the tree lacks."""
+        lines = outcome_lines or {}
+
+        def error(leaf_id: str, message: str) -> WorldError:
+            line = lines.get(leaf_id)
+            if line is None:
+                return WorldError(f"{outcomes_source}: {message}")
+            return OutcomesError(outcomes_source, line, message)
+
+        for leaf_id, statuses in list(self._outcomes.items()):
             if leaf_id not in self._leaves:
+                typo = misspelt_leaf(leaf_id, self._leaves)
+                if typo is not None:
+                    raise error(leaf_id, f"'{leaf_id}' is not a leaf of the tree; "
+                                         f"did you mean '{typo}'?")
+                del self._outcomes[leaf_id]
+                line = lines.get(leaf_id)
+                where = outcomes_source if line is None else f"{outcomes_source}:{line}"
                 known = ", ".join(sorted(self._leaves)) or "none"
-                raise WorldError(f"{outcomes_source}: '{leaf_id}' is not a leaf declared in the "
-                                 f"tree's <TreeNodesModel> (declared: {known})")
-            if self._leaves[leaf_id] == "Condition" and Status.RUNNING in statuses:
-                raise WorldError(f"{outcomes_source}: condition '{leaf_id}' cannot be RUNNING")
+                self.warnings.append(f"{where}: warning: '{leaf_id}' is not a leaf of the tree "
+                                     f"(its leaves: {known}); its outcomes are ignored")
+            elif self._leaves[leaf_id] == "Condition" and Status.RUNNING in statuses:
+                raise error(leaf_id, f"condition '{leaf_id}' cannot be RUNNING")
 
     @classmethod
     def from_file(cls, leaves: Mapping[str, str], path: str | Path | None, *, seed: int = 0,
@@ -163,8 +203,9 @@ class ScriptedWorld:
             raise WorldError(f"{path}: cannot read the outcomes file: {exc.strerror}") from None
         except UnicodeDecodeError:
             raise WorldError(f"{path}: the outcomes file is not UTF-8 text") from None
-        table = parse_outcomes(text, str(path))
-        return cls(leaves, table, seed=seed, tick_period=tick_period, outcomes_source=str(path))
+        table, lines = parse_outcome_lines(text, str(path))
+        return cls(leaves, table, seed=seed, tick_period=tick_period, outcomes_source=str(path),
+                   outcome_lines=lines)
 
     def leaf_ids(self) -> frozenset[str]:
         """The leaves declared in the tree file."""

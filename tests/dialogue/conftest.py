@@ -6,7 +6,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-from skillc.compiler.frontends.dialogue import Executor, SkillLibrary, TeachingSession
+from skillc.compiler.apps.teach import Executor, SkillLibrary, TeachingSession
 from skillc.compiler.frontends.dialogue.lang_en import ENGLISH
 
 from .fakes import FakeParser, FakeSynonyms

@@ -11,9 +11,9 @@ from pathlib import Path
 import pytest
 from skillc.compiler import ir
 from skillc.compiler.api import check_path
+from skillc.compiler.apps.teach import SkillLibrary
+from skillc.compiler.apps.teach.library import LibraryError
 from skillc.compiler.formatting import format_path
-from skillc.compiler.frontends.dialogue import SkillLibrary
-from skillc.compiler.frontends.dialogue.library import LibraryError
 from skillc.runtime import parse_file
 
 from .conftest import TASK1, SessionFactory, run_lines

@@ -14,8 +14,8 @@ from typing import Any
 
 import pytest
 from skillc.compiler.api import compile_path
+from skillc.compiler.apps.teach.liveview import HOST, LiveServer, LiveView, StatusProbe
 from skillc.runtime import build_tree, make_world, parse_string, run
-from skillc.runtime.liveview import HOST, LiveServer, LiveView, StatusProbe
 
 REPO = Path(__file__).resolve().parents[2]
 SIM_CARD = REPO / "examples" / "sim_card.skill"
@@ -127,7 +127,7 @@ def test_skillc_run_live(tmp_path: Path) -> None:
         [
             sys.executable,
             "-c",
-            "from skillc.compiler.cli import main; main()",
+            "from skillc.compiler.apps.cli import main; main()",
             "run",
             str(SIM_CARD),
             "--world",

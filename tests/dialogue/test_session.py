@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from skillc.compiler.frontends.dialogue import Executor, SkillLibrary, TeachingSession
-from skillc.compiler.frontends.dialogue.cli import read_script
+from skillc.compiler.apps.teach import Executor, SkillLibrary, TeachingSession
+from skillc.compiler.apps.teach.cli import read_script
 from skillc.compiler.frontends.dialogue.lang_en import ENGLISH
 
 from .conftest import TASK1, TASK2, TASK3, SessionFactory, run_lines

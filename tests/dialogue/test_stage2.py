@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 from skillc.compiler import ir
-from skillc.compiler.frontends.dialogue import Act, Context, SkillLibrary, bind, decide
+from skillc.compiler.apps.teach import SkillLibrary
+from skillc.compiler.frontends.dialogue import Act, Context, bind, decide
 from skillc.compiler.frontends.dialogue.lang_en import ENGLISH
 from skillc.compiler.frontends.dialogue.stage2 import PendingSynonym, resolve_instruction
 

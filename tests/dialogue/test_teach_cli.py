@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-from skillc.compiler.cli import cli
-from skillc.compiler.frontends.dialogue import cli as teach_cli
+from skillc.compiler.apps.cli import cli
+from skillc.compiler.apps.teach import cli as teach_cli
 
 from .conftest import TASK1, SessionFactory
 

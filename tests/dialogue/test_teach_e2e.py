@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-from skillc.compiler.cli import cli
-from skillc.compiler.frontends.dialogue import SkillLibrary
+from skillc.compiler.apps.cli import cli
+from skillc.compiler.apps.teach import SkillLibrary
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "dialogues"
 

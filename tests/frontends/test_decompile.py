@@ -591,7 +591,8 @@ def test_single_tree_without_id_is_the_main_tree() -> None:
     assert 'main_tree_to_execute="MainTree"' in again
 
 
-def test_if_without_else_and_while_without_else() -> None:
+def test_two_child_if_and_while_import_as_else_fail() -> None:
+    """BT.CPP's two-child form fails when the condition fails: exactly ``else { fail }``."""
     xml = """<root BTCPP_format="4">
       <BehaviorTree ID="T">
         <Sequence>
@@ -601,8 +602,46 @@ def test_if_without_else_and_while_without_else() -> None:
       </BehaviorTree>
       <TreeNodesModel><Condition ID="ok"/><Action ID="go"/></TreeNodesModel>
     </root>"""
-    _, again = round_trip(xml)
+    result, again = round_trip(xml)
+    assert (result.source or "").count("} else {\n        fail\n    }") == 2, result.source
     assert trees_only(again) == trees_only(xml)
+
+
+def test_always_success_third_child_imports_as_plain_if_and_while() -> None:
+    """A third child ``<AlwaysSuccess/>`` is what a missing ``else`` lowers to."""
+    xml = """<root BTCPP_format="4">
+      <BehaviorTree ID="T">
+        <Sequence>
+          <IfThenElse><ok/><go/><AlwaysSuccess name="nothing"/></IfThenElse>
+          <WhileDoElse><ok/><go/><AlwaysSuccess/></WhileDoElse>
+          <IfThenElse><ok/><go/><AlwaysFailure/></IfThenElse>
+        </Sequence>
+      </BehaviorTree>
+      <TreeNodesModel><Condition ID="ok"/><Action ID="go"/></TreeNodesModel>
+    </root>"""
+    result, again = round_trip(xml)
+    source = result.source or ""
+    assert "if ok() {\n        go()\n    }\n" in source and "while ok() {\n        go()\n    }\n" in source
+    assert source.count("else") == 1, source  # the AlwaysFailure one: `else { fail }`
+    root = etree.fromstring(again.encode())
+    shapes = [[c.tag for c in n] for n in root.iter("IfThenElse", "WhileDoElse")]
+    assert shapes == [["ok", "go", "AlwaysSuccess"], ["ok", "go", "AlwaysSuccess"], ["ok", "go"]]
+
+
+@pytest.mark.parametrize("text", [
+    "if c() { a() }",
+    "if c() { a() } else { fail }",
+    "if c() { a() } else if d() { a() }",
+    "if c() { a() } else if d() { a() } else { fail }",
+    "while c() { a() }",
+    "while c() { a() } else { fail }",
+    "while c() { a() } else { succeed }",
+])
+def test_if_and_while_round_trip(text: str) -> None:
+    """compile → decompile → compile gives the same XML for every form of a missing else."""
+    assert_round_trip_of_source(
+        f"condition c()\ncondition d()\naction a()\ntask t {{\n    {text}\n}}\n"
+    )
 
 
 # --------------------------------------------------------------------------- refusals

@@ -5,8 +5,9 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
 from click.testing import CliRunner
-from skillc.compiler.cli import cli
+from skillc.compiler.apps.cli import cli
 
 from .conftest import DEMOS, demo_text, write
 
@@ -134,8 +135,66 @@ def test_the_learn_command_imports_little() -> None:
     import sys
 
     code = (
-        "import sys, skillc.compiler.learning.cli; "
-        "print(sorted(m for m in ('sklearn', 'skillc.runtime.teachers') if m in sys.modules))"
+        "import sys, skillc.compiler.apps.learn.cli; "
+        "print(sorted(m for m in ('sklearn', 'skillc.compiler.apps.learn.teachers') if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_every_demo_option_has_help() -> None:
+    # issue 10: `demo eval --world/--max-ticks` and `demo record --episodes` had none
+    import click
+
+    ctx = click.Context(cli)
+    demo = cli.get_command(ctx, "demo")
+    assert isinstance(demo, click.Group)
+    for name in ("record", "check", "eval"):
+        command = demo.commands[name]
+        for param in command.params:
+            if isinstance(param, click.Option):
+                assert param.help, f"demo {name} {param.opts[0]} has no help text"
+    learn = cli.get_command(ctx, "learn")
+    assert learn is not None
+    assert all(p.help for p in learn.params if isinstance(p, click.Option))
+
+
+def test_demo_goal_is_checked_before_anything_runs(tmp_path: Path) -> None:
+    import importlib.util
+
+    if importlib.util.find_spec("mujoco") is None:
+        pytest.skip("needs the sim extra")
+    result = run("demo", "record", "--world", "assembly", "--teacher", "flip", "--goal", "sim_crad",
+                 "-o", tmp_path / "d.jsonl")
+    assert result.exit_code == 2
+    assert "no goal 'sim_crad'" in result.output and "did you mean 'sim_card'?" in result.output
+    assert not (tmp_path / "d.jsonl").exists()
+    result = run("demo", "eval", DEMOS / "flip_learned.skill", "--world", "assembly",
+                 "--goal", "bogus")
+    assert result.exit_code == 2 and "no goal 'bogus'" in result.output
+
+
+def test_demo_eval_prints_each_seed_as_it_ends(monkeypatch: pytest.MonkeyPatch) -> None:
+    # (the progress bar itself is drawn only on a terminal; click's runner is not one)
+    from skillc.compiler.apps.learn.teachers import evaluate as module
+
+    seen: list[str] = []
+
+    def fake(doc: object, world: str, seeds: list[int], goal: object, **kw: object) -> list:
+        on_result = kw["on_result"]
+        out = []
+        for seed in seeds:
+            r = module.EpisodeResult(seed, "SUCCESS", 10 + seed, seed != 2, "", 0.0)
+            out.append(r)
+            on_result(r)  # type: ignore[operator]
+            seen.append(f"seed {seed}")
+        return out
+
+    monkeypatch.setattr(module, "evaluate", fake)
+    monkeypatch.setattr(module, "load", lambda path: None)
+    result = run("demo", "eval", DEMOS / "flip_learned.skill", "--world", "scripted",
+                 "--seeds", "0-3")
+    assert result.exit_code == 1
+    lines = result.output.splitlines()
+    assert lines[0].startswith("seed    0: ok") and lines[2].startswith("seed    2: FAIL")
+    assert lines[-1] == "success: 3/4"

@@ -12,15 +12,20 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from skillc.compiler import ir
 from skillc.compiler.api import compile_text
+from skillc.compiler.apps.learn.evaluate import run_decision
+from skillc.compiler.apps.learn.verify import verify
 from skillc.compiler.backends.skill_source import format_call
 from skillc.compiler.diagnostics import DiagnosticSink
-from skillc.compiler.frontends.demos import read_demos_text
-from skillc.compiler.learning.cart import predict_with_rules
-from skillc.compiler.learning.evaluate import run_decision
-from skillc.compiler.learning.features import DONE
-from skillc.compiler.learning.minimize import METHODS
-from skillc.compiler.learning.pipeline import LearnOptions, LearnResult, count_nodes, learn
-from skillc.compiler.learning.verify import verify
+from skillc.compiler.frontends.demos import (
+    DONE,
+    LearnOptions,
+    LearnResult,
+    count_nodes,
+    learn,
+    predict_with_rules,
+    read_demos_text,
+)
+from skillc.compiler.logic import METHODS
 
 from .conftest import demo_text, random_demos
 

@@ -7,7 +7,7 @@ import itertools
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from skillc.compiler.learning.minimize import (
+from skillc.compiler.logic import (
     METHODS,
     MinimizationTimeout,
     cover_contains,

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-from skillc.compiler.cli import cli
+from skillc.compiler.apps.cli import cli
 
 from .conftest import needs_peft, needs_torch, tiny_config
 
@@ -24,7 +24,7 @@ def _small(seed: int = 4):  # type: ignore[no-untyped-def]
 
 @needs_peft
 def test_merge_equals_peft_forward() -> None:
-    """W + B·A·alpha/r, as `load` does it, gives what peft's wrapped layers compute."""
+    """W + B·A·alpha/r, as loading does it (in numpy), gives what peft's wrapped layers compute."""
     import torch
     from skillc.compiler.frontends.nlu import model as jb
     from skillc.compiler.frontends.nlu.lora import LoraSpec
@@ -40,12 +40,14 @@ def test_merge_equals_peft_forward() -> None:
     assert all(v.dtype == torch.float16 for v in state.values())
     assert {k.rsplit(".", 1)[-1] for k in state} >= {"lora_A", "lora_B", "weight", "bias"}
     assert not any(".base_layer." in k for k in state)
-    merged = jb.merged_copy(model, state, spec)
+    merged = jb.as_arrays(model, state, spec)  # numpy, merged as loading merges it
     ids = torch.randint(1000, 3000, (3, 11))
     mask = torch.ones_like(ids)
+    mask[1, 7:] = 0  # and padding
     with torch.no_grad():
-        for a, b in zip(model(ids, mask), merged(ids, mask), strict=True):
-            assert torch.allclose(a, b, atol=1e-5)
+        expected = model(ids, mask)
+    for a, b in zip(expected, merged(ids.numpy(), mask.numpy()), strict=True):
+        assert abs(a.numpy() - b).max() < 1e-5
 
 
 @needs_peft

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-from skillc.compiler.cli import cli
+from skillc.compiler.apps.cli import cli
 from skillc.compiler.frontends.nlu import INTENTS, SLOTS
 from skillc.compiler.frontends.nlu.data import (
     DEFAULT_SIZE,

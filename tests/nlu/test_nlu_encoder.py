@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-from skillc.compiler.cli import cli
+from skillc.compiler.apps.cli import cli
 from skillc.compiler.frontends.nlu.language import get_language
 
 from .conftest import needs_torch
@@ -55,7 +55,7 @@ def test_synonym_cli_and_calibration(tmp_path: Path, monkeypatch: pytest.MonkeyP
     result = runner.invoke(cli, ["nlu", "synonym", "please grab the sim card", "--skill", "grab",
                                  "--candidate", "pick", "--candidate", "OpenPump"])
     assert result.exit_code == 0, result.output
-    answer = json.loads(result.output)
+    answer = json.loads(result.stdout)
     assert set(answer["scores"]) == {"pick", "OpenPump"}
     assert answer["match"] in (None, "pick")
 

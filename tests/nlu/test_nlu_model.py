@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-from skillc.compiler.cli import cli
+from skillc.compiler.apps.cli import cli
 from skillc.compiler.frontends.nlu import INTENTS, SLOTS, NluError, Parse, load_parser
 
 from .conftest import needs_torch
@@ -100,13 +100,13 @@ def test_lookup_order(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, tiny_mode
     assert find_model_dir(tmp_path / "x") == tmp_path / "x"
     result = CliRunner().invoke(cli, ["nlu", "eval", "--split", "dev", "--no-robustness"])
     assert result.exit_code == 0, result.output
-    assert result.output.startswith(f"model: {tmp_path / 'nlu-model'} (the model trained with")
+    assert result.stdout.startswith(f"model: {tmp_path / 'nlu-model'} (the model trained with")
 
 
 def test_cli_parse(tiny_model: Path) -> None:
     result = CliRunner().invoke(cli, ["nlu", "parse", "--model", str(tiny_model), "go up", "no"])
     assert result.exit_code == 0, result.output
-    lines = [json.loads(line) for line in result.output.splitlines()]
+    lines = [json.loads(line) for line in result.stdout.splitlines()]
     assert [set(obj) for obj in lines] == [{"text", "intent", "slots"}] * 2
     assert lines[0]["text"] == "go up"
 
@@ -114,7 +114,7 @@ def test_cli_parse(tiny_model: Path) -> None:
 def test_cli_eval(tiny_model: Path) -> None:
     result = CliRunner().invoke(cli, ["nlu", "eval", "--model", str(tiny_model), "--json"])
     assert result.exit_code == 0, result.output
-    figures = json.loads(result.output)
+    figures = json.loads(result.stdout)
     assert set(figures["test"]) >= {"intent_accuracy", "slot_f1", "sentence_accuracy"}
     assert figures["robustness"]["n"] >= 30
 
@@ -138,19 +138,22 @@ def test_cli_train_tiny(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None
     assert json.loads((out / "nlu.json").read_text())["kind"] == "full"
 
 
-def test_without_torch_the_cli_explains() -> None:
-    """With torch missing, `skillc nlu parse` names the extra; the rest of the CLI works."""
-    code = (
-        "import sys; sys.modules['torch'] = None; sys.modules['transformers'] = None\n"
-        "from skillc.compiler.cli import main\n"
-        "sys.argv = ['skillc'] + sys.argv[1:]\n"
-        "main()\n"
-    )
+def _hidden(*modules: str) -> str:
+    """A `skillc` entry point with `modules` made unimportable."""
+    hide = "".join(f"sys.modules[{m!r}] = None; " for m in modules)
+    return f"import sys; {hide}\nfrom skillc.compiler.apps.cli import main\nsys.argv = ['skillc'] + sys.argv[1:]\nmain()\n"
+
+
+def test_without_the_extra_the_cli_explains() -> None:
+    """With the extra missing, `skillc nlu parse` and `train` name it; the rest of the CLI works."""
     env = {**os.environ, "SKILLC_HOME": "/nonexistent"}
-    run = subprocess.run([sys.executable, "-c", code, "nlu", "parse", "hi"],
-                         capture_output=True, text=True, env=env, timeout=60)
-    assert run.returncode == 1
-    assert "install the nlu extra: pip install 'skillc[nlu]'" in run.stderr
-    ok = subprocess.run([sys.executable, "-c", code, "--help"], capture_output=True, text=True,
-                        env=env, timeout=60)
+    for hidden, command in [(("numpy", "tokenizers"), ["nlu", "parse", "hi"]),
+                            (("torch", "transformers"), ["nlu", "train", "--max-steps", "1"])]:
+        run = subprocess.run([sys.executable, "-c", _hidden(*hidden), *command],
+                             capture_output=True, text=True, env=env, timeout=60)
+        assert run.returncode == 1, run.stderr
+        assert "install the nlu extra: pip install 'skillc[nlu]'" in run.stderr
+        assert f"({hidden[0]} is missing)" in run.stderr
+    ok = subprocess.run([sys.executable, "-c", _hidden("numpy", "torch"), "--help"],
+                        capture_output=True, text=True, env=env, timeout=60)
     assert ok.returncode == 0 and "nlu" in ok.stdout

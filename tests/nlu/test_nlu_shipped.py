@@ -67,7 +67,7 @@ def test_wheel_package_data_names_the_shipped_model() -> None:
 @needs_torch
 def test_a_fresh_home_parses_with_the_shipped_model(tmp_path: Path) -> None:
     """`skillc nlu parse` as a new user runs it: nothing trained, network off."""
-    code = "import sys\nfrom skillc.compiler.cli import main\nsys.argv = ['skillc'] + sys.argv[1:]\nmain()\n"
+    code = "import sys\nfrom skillc.compiler.apps.cli import main\nsys.argv = ['skillc'] + sys.argv[1:]\nmain()\n"
     env = {**os.environ, **OFFLINE, "SKILLC_HOME": str(tmp_path / "fresh")}
     texts = ["pick up the sim card", "transfer the FFC to the platform", "that's it", "move up"]
     run = subprocess.run([sys.executable, "-c", code, "nlu", "parse", *texts],

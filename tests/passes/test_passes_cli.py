@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 from lxml import etree
-from skillc.compiler.cli import cli
+from skillc.compiler.apps.cli import cli
 from skillc.runtime import build_tree, make_world, parse_string
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -132,7 +132,7 @@ def test_O2_without_pyeda_in_a_fresh_process(tmp_path: Path) -> None:
     (tmp_path / "t.skill").write_text("condition a()\ntask t { check a() }\n", encoding="utf-8")
     code = (
         "import sys; sys.modules['pyeda'] = None; sys.modules['pyeda.inter'] = None\n"
-        "from skillc.compiler.cli import main\n"
+        "from skillc.compiler.apps.cli import main\n"
         "sys.argv = ['skillc'] + sys.argv[1:]\n"
         "main()\n"
     )

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 from skillc.compiler import api
-from skillc.compiler.learning.minimize import minimize
+from skillc.compiler.logic import minimize
 
 pytest.importorskip("pyeda.inter")
 
@@ -92,7 +92,7 @@ def test_O2_gives_the_same_xml_in_fresh_processes(tmp_path: Path) -> None:
         "from pyeda.boolalg import espresso\n"
         "for _ in range(int(sys.argv[1])):\n"
         "    espresso.espresso(1, 1, [((2,), (1,))])\n"
-        "from skillc.compiler.cli import main\n"
+        "from skillc.compiler.apps.cli import main\n"
         "sys.argv = ['skillc', 'compile', '-O2', sys.argv[2]]\n"
         "main()\n"
     )

@@ -23,7 +23,6 @@ from skillc.compiler import ir
 from skillc.compiler.diagnostics import DiagnosticSink
 from skillc.compiler.passes import optimize
 from skillc.compiler.passes.merge_subtrees import _rename_stmt
-from skillc.compiler.passes.rewrite import with_bodies
 from skillc.compiler.typecheck import check_program
 
 LOC = ir.TypeRef("Location")
@@ -126,7 +125,7 @@ def fill(stmt: Any, pool: list[ir.Stmt]) -> ir.Stmt:
     bodies = ir.body_of(stmt)
     if not bodies:
         return stmt
-    return with_bodies(stmt, tuple(tuple(fill(s, pool) for s in b) for b in bodies))
+    return ir.map_bodies(stmt, lambda b: [fill(s, pool) for s in b])
 
 
 def _rename(stmt: ir.Stmt, old: str, new: str) -> ir.Stmt:

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import json
+import signal
 from pathlib import Path
 
 import pytest
 from click.testing import CliRunner, Result
 from rt_support import document
-from skillc.runtime.cli import run_command
+from skillc.compiler.apps.run import run_command
 
 ROOT = Path(__file__).resolve().parents[2]
 LEAVES = {"move_to": "Action", "at": "Condition"}
@@ -52,9 +53,11 @@ def test_trace_to_stdout_puts_the_summary_on_stderr(tree_file: Path, tmp_path: P
     assert result.exit_code == 0, result.output
     lines = [json.loads(line) for line in result.stdout.splitlines()]
     assert lines == [
-        {"tick": 1, "node": "at", "status": "FAILURE", "inputs": {"target": "platform"}},
-        {"tick": 1, "node": "move_to", "status": "RUNNING", "inputs": {"target": "platform"}},
-        {"tick": 2, "node": "move_to", "status": "SUCCESS", "inputs": {"target": "platform"}},
+        {"tick": 1, "node": "at", "status": "FAILURE", "inputs": {"target": "platform"}, "uid": 4},
+        {"tick": 1, "node": "move_to", "status": "RUNNING", "inputs": {"target": "platform"},
+         "uid": 5},
+        {"tick": 2, "node": "move_to", "status": "SUCCESS", "inputs": {"target": "platform"},
+         "uid": 5},
         {"result": "SUCCESS"},
     ]
     assert "result: SUCCESS" in result.stderr and "ticks: 2" in result.stderr
@@ -80,7 +83,7 @@ def test_halts_are_traced(tmp_path: Path) -> None:
     result = invoke(path, "--world", "scripted", "--outcomes", out, "--trace", "-")
     assert result.exit_code == 1
     lines = [json.loads(line) for line in result.stdout.splitlines()]
-    assert {"tick": 2, "node": "move_to", "status": "HALTED"} in lines
+    assert {"tick": 2, "node": "move_to", "status": "HALTED", "uid": 3} in lines
 
 
 def test_max_ticks(tree_file: Path, tmp_path: Path) -> None:
@@ -96,7 +99,7 @@ def test_bad_xml_file(tmp_path: Path) -> None:
     path.write_text('<root BTCPP_format="4">\n<BehaviorTree ID="M">\n<Sequence>\n</root>\n')
     result = invoke(path, "--world", "scripted")
     assert result.exit_code == 1
-    assert result.stderr.startswith(f"{path}:4: error: malformed XML")
+    assert result.stderr.startswith(f"{path}:4:1: error[E040]: ")
     assert "Traceback" not in result.output
 
 
@@ -106,8 +109,8 @@ def test_load_errors_are_listed(tmp_path: Path) -> None:
                              LEAVES, ports=PORTS))
     result = invoke(path, "--world", "scripted")
     assert result.exit_code == 1
-    errors = result.stderr.splitlines()
-    assert len(errors) == 2 and all(e.startswith(f"{path}:3: error: ") for e in errors)
+    errors = [e for e in result.stderr.splitlines() if ": error[" in e]
+    assert len(errors) == 2 and all(e.startswith(f"{path}:3:") for e in errors)
 
 
 def test_missing_file() -> None:
@@ -138,10 +141,26 @@ def test_usage_errors_exit_2(tree_file: Path, args: list[str]) -> None:
     assert result.exit_code == 2, result.output
 
 
-def test_goal_in_the_scripted_world_fails(tree_file: Path) -> None:
+def test_goal_in_the_scripted_world_is_rejected_before_the_run(tree_file: Path) -> None:
     result = invoke(tree_file, "--world", "scripted", "--goal", "sim_card")
-    assert result.exit_code == 1
-    assert "goal sim_card: ERROR" in result.stdout
+    assert result.exit_code == 2
+    assert "the scripted world has no goals" in result.stderr
+    assert result.stdout == ""  # nothing ran: no summary
+
+
+def test_unknown_assembly_goal_is_rejected_before_the_world_is_made(
+    tree_file: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    pytest.importorskip("mujoco")
+    from skillc.compiler.apps import run
+
+    def no_world(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the world was made")
+
+    monkeypatch.setattr(run, "make_world", no_world)
+    result = invoke(tree_file, "--world", "assembly", "--goal", "sim_crad")
+    assert result.exit_code == 2
+    assert "no goal 'sim_crad'" in result.stderr and "did you mean 'sim_card'?" in result.stderr
 
 
 def test_main_option(tmp_path: Path) -> None:
@@ -163,7 +182,7 @@ def test_skill_file_is_compiled_on_the_fly() -> None:
     lines = [json.loads(line) for line in result.stdout.splitlines()]
     assert lines[-1] == {"result": "SUCCESS"}
     assert {"tick": 1, "node": "exists", "status": "SUCCESS",
-            "inputs": {"target": "sim_card"}} in lines
+            "inputs": {"target": "sim_card"}, "uid": 6} in lines
 
 
 def test_bad_skill_file(tmp_path: Path) -> None:
@@ -188,3 +207,64 @@ def test_run_O2_without_pyeda_is_an_error_not_a_smaller_O2(
     assert result.exit_code == 1
     assert "-O2 needs pyeda" in result.stderr and "Traceback" not in result.output
     assert invoke(path, "--world", "scripted", "-O1").exit_code == 0
+
+
+def test_outcomes_for_a_leaf_the_tree_lacks_are_a_warning(tree_file: Path, tmp_path: Path) -> None:
+    # outcome files outlive a tree's edits: a leaf the tree no longer has is ignored
+    out = outcomes(tmp_path, "at: FAILURE\nholding: SUCCESS\nmove_to: SUCCESS\n")
+    result = invoke(tree_file, "--world", "scripted", "--outcomes", out)
+    assert result.exit_code == 0, result.output
+    assert result.stderr.splitlines() == [
+        f"{out}:2: warning: 'holding' is not a leaf of the tree (its leaves: at, move_to); "
+        "its outcomes are ignored"
+    ]
+    assert result.stdout.splitlines()[0] == "result: SUCCESS"
+
+
+@pytest.mark.parametrize(("key", "leaf"), [("move_too", "move_to"), ("Move_To", "move_to"),
+                                          ("att", "at")])
+def test_outcomes_key_that_looks_like_a_typo_is_an_error(
+    tree_file: Path, tmp_path: Path, key: str, leaf: str
+) -> None:
+    out = outcomes(tmp_path, f"at: FAILURE\n{key}: RUNNING\n")
+    result = invoke(tree_file, "--world", "scripted", "--outcomes", out)
+    assert result.exit_code == 1
+    assert result.stderr.strip() == (
+        f"{out}:2: error: '{key}' is not a leaf of the tree; did you mean '{leaf}'?"
+    )
+    assert result.stdout == ""
+
+
+def test_trace_file_is_written_atomically(tree_file: Path, tmp_path: Path) -> None:
+    trace = tmp_path / "trace.jsonl"
+    trace.write_text("old\n")
+    trace.chmod(0o640)
+    assert invoke(tree_file, "--world", "scripted", "--trace", trace).exit_code == 0
+    assert trace.read_text().splitlines()[-1] == '{"result": "SUCCESS"}'
+    assert oct(trace.stat().st_mode & 0o777) == "0o640"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["trace.jsonl", "tree.xml"]
+
+
+def test_interrupted_run_says_how_many_ticks_ran(tree_file: Path, tmp_path: Path,
+                                                monkeypatch: pytest.MonkeyPatch) -> None:
+    # (tests/test_interrupts.py sends real signals to a real process)
+    from skillc.runtime.worlds.scripted import ScriptedWorld
+
+    advance = ScriptedWorld.advance
+
+    def advance_then_interrupt(self: ScriptedWorld) -> None:
+        advance(self)
+        if self.sim_time() >= 0.05 - 1e-9:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(ScriptedWorld, "advance", advance_then_interrupt)
+    out = outcomes(tmp_path, "at: FAILURE\nmove_to: RUNNING\n")
+    handler = signal.getsignal(signal.SIGINT)
+    try:
+        result = invoke(tree_file, "--world", "scripted", "--outcomes", out, "--trace",
+                        tmp_path / "t.jsonl")
+    finally:  # interrupted() ignores further Ctrl-C on its way out: not in pytest
+        signal.signal(signal.SIGINT, handler)
+    assert result.exit_code == 130
+    assert result.stderr == "interrupted: 5 ticks run\n" and result.stdout == ""
+    assert not (tmp_path / "t.jsonl").exists()

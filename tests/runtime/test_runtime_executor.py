@@ -48,8 +48,12 @@ def test_bad_outcome_lines(text: str, line: int, fragment: str) -> None:
 
 
 def test_outcomes_must_name_declared_leaves() -> None:
-    with pytest.raises(WorldError, match="'zz' is not a leaf declared"):
-        scripted("zz: SUCCESS")
+    # a leaf the tree lacks is a warning (outcome files outlive a tree's edits); the
+    # typos of a leaf it has stay errors (tests/runtime/test_runtime_cli.py: the CLI)
+    world = scripted("zz: SUCCESS")
+    assert world.warnings and "'zz' is not a leaf of the tree" in world.warnings[0]
+    with pytest.raises(WorldError, match="did you mean 'move_to'"):
+        scripted("move_too: SUCCESS", {"move_to": "Action"})
     with pytest.raises(WorldError, match="condition 'c' cannot be RUNNING"):
         scripted("c: RUNNING")
 

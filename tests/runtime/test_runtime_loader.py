@@ -1,11 +1,14 @@
-"""The XML loader: safe parsing, every load error (with line numbers), both leaf forms."""
+"""The XML loader: safe parsing, every load error (a diagnostic with code, line and column)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import pytest
+from click.testing import CliRunner
 from rt_support import document
+from skillc.compiler.apps.cli import cli
+from skillc.compiler.diagnostics import Diagnostic
 from skillc.runtime.errors import LoadError
 from skillc.runtime.loader import build_tree, load_tree, parse_file, parse_string
 from skillc.runtime.nodes.controls import Sequence
@@ -24,18 +27,32 @@ def world(leaves: dict[str, str] | None = None) -> ScriptedWorld:
     return ScriptedWorld(LEAVES if leaves is None else leaves)
 
 
-def errors_of(xml: str, leaves: dict[str, str] | None = None, main: str | None = None) -> list:
-    """The LoadError messages of loading ``xml``."""
+def errors_of(xml: str, leaves: dict[str, str] | None = None,
+              main: str | None = None) -> list[Diagnostic]:
+    """The diagnostics of the LoadError of loading ``xml``."""
     with pytest.raises(LoadError) as info:
         build_tree(parse_string(xml, source="t.xml"), world(leaves), main=main)
-    return info.value.messages
+    return info.value.diagnostics
+
+
+def one(xml: str, **kwargs: object) -> Diagnostic:
+    """The single diagnostic of loading ``xml``."""
+    diagnostics = errors_of(xml, **kwargs)  # type: ignore[arg-type]
+    assert len(diagnostics) == 1, [d.message for d in diagnostics]
+    return diagnostics[0]
 
 
 def one_error(xml: str, **kwargs: object) -> tuple[int, str]:
     """The single error of ``xml``: (line, message)."""
-    messages = errors_of(xml, **kwargs)  # type: ignore[arg-type]
-    assert len(messages) == 1, [m.render() for m in messages]
-    return messages[0].line, messages[0].message
+    diagnostic = one(xml, **kwargs)
+    assert diagnostic.origin is not None
+    return diagnostic.origin.line, diagnostic.message
+
+
+def where(diagnostic: Diagnostic) -> tuple[str, int, int]:
+    """(code, line, column) of a diagnostic."""
+    assert diagnostic.origin is not None
+    return diagnostic.code.code, diagnostic.origin.line, diagnostic.origin.col
 
 
 def doc(body: str, extra: str = "") -> str:
@@ -71,8 +88,9 @@ def test_main_tree_selection() -> None:
     assert load_tree(xml, world(), main="B").main == "B"
     line, message = one_error(xml)
     assert line == 1 and "main_tree_to_execute" in message and "A, B" in message
+    assert where(one(xml)) == ("E300", 1, 1)
     _, message = one_error(xml, main="C")
-    assert "no BehaviorTree with ID 'C'" in message
+    assert "--main: no BehaviorTree with ID 'C'" in message
 
 
 def test_single_tree_needs_no_main() -> None:
@@ -83,7 +101,9 @@ def test_single_tree_needs_no_main() -> None:
 def test_main_tree_to_execute_must_exist() -> None:
     xml = ('<root BTCPP_format="4" main_tree_to_execute="Nope">'
            '<BehaviorTree ID="A"><AlwaysSuccess/></BehaviorTree></root>')
-    assert "no BehaviorTree with ID 'Nope'" in one_error(xml)[1]
+    diagnostic = one(xml)
+    assert "no BehaviorTree with ID 'Nope'" in diagnostic.message
+    assert where(diagnostic) == ("E300", 1, 24)  # at main_tree_to_execute=
 
 
 def test_include(tmp_path: Path) -> None:
@@ -100,13 +120,16 @@ def test_include(tmp_path: Path) -> None:
 # --------------------------------------------------------------------------- safety
 
 
-def test_malformed_xml_has_a_line() -> None:
+def test_malformed_xml_has_a_line_and_column() -> None:
     with pytest.raises(LoadError) as info:
         parse_string('<root BTCPP_format="4">\n<BehaviorTree ID="A">\n<Sequence>\n'
                      '</BehaviorTree></root>', source="bad.xml")
-    (message,) = info.value.messages
-    assert message.line == 4 and "malformed XML" in message.message
-    assert message.render().startswith("bad.xml:4: error: malformed XML")
+    (diagnostic,) = info.value.diagnostics
+    assert where(diagnostic) == ("E040", 4, 1)  # the end tag that does not match <Sequence>
+    assert "mismatch" in diagnostic.message
+    lines = info.value.render().splitlines()
+    assert lines[0].startswith("bad.xml:4:1: error[E040]: ")
+    assert lines[1:3] == ["    </BehaviorTree></root>", "    ^^^^^^^^^^^^^^^"]
 
 
 def test_doctype_and_entities_are_rejected() -> None:
@@ -115,8 +138,8 @@ def test_doctype_and_entities_are_rejected() -> None:
             '<Action ID="&lol2;"/></BehaviorTree></root>')
     with pytest.raises(LoadError) as info:
         parse_string(bomb)
-    assert info.value.messages[0].line == 2
-    assert "DOCTYPE" in info.value.messages[0].message
+    assert where(info.value.diagnostics[0]) == ("E041", 2, 1)
+    assert "DOCTYPE" in info.value.diagnostics[0].message
 
 
 def test_external_entity_is_not_read(tmp_path: Path) -> None:
@@ -133,17 +156,22 @@ def test_root_must_be_called_root() -> None:
     with pytest.raises(LoadError) as info:
         parse_string("<tree/>")
     assert "root node called <root>" in info.value.render()
+    assert where(info.value.diagnostics[0]) == ("E301", 1, 1)
 
 
 # --------------------------------------------------------------------------- load errors
 
 
-def test_unknown_ids_are_all_listed_in_one_error() -> None:
+def test_each_unknown_id_is_reported_once_at_its_first_use() -> None:
     xml = doc('<Sequence>\n<fly/>\n<Action ID="swim"/>\n<fly/>\n<open_pump/>\n</Sequence>')
-    line, message = one_error(xml)
-    assert line == 4  # the first unknown one (after the two header lines)
-    assert "fly (lines 4, 6)" in message and "swim (line 5)" in message
-    assert "move_to" in message  # what the world does implement
+    fly, swim = errors_of(xml)
+    assert where(fly) == ("E304", 4, 1) and where(swim) == ("E304", 5, 1)
+    assert fly.message == "unknown node ID 'fly' (also used on line 6)"
+    assert swim.message == "unknown node ID 'swim'"
+    assert fly.hint is not None and "move_to" in fly.hint  # what the world does implement
+    assert "did you mean" not in fly.hint
+    typo = one(doc("<open_pomp/>"))
+    assert typo.hint is not None and typo.hint.startswith("did you mean 'open_pump'?")
 
 
 def test_world_must_implement_the_leaf() -> None:
@@ -152,8 +180,8 @@ def test_world_must_implement_the_leaf() -> None:
 
 
 def test_builtin_missing_required_port() -> None:
-    line, message = one_error(doc("<Repeat>\n<open_pump/></Repeat>"))
-    assert line == 3 and "[num_cycles]" in message
+    diagnostic = one(doc("<Repeat>\n<open_pump/></Repeat>"))
+    assert where(diagnostic) == ("E308", 3, 1) and "[num_cycles]" in diagnostic.message
 
 
 def test_leaf_missing_model_port() -> None:
@@ -168,9 +196,10 @@ def test_leaf_port_default_from_model() -> None:
 
 
 def test_wrong_literal_types() -> None:
-    line, message = one_error(doc('<Repeat num_cycles="three"><open_pump/></Repeat>'))
-    assert line == 3
-    assert message == 'The port with name "num_cycles" and value "three" can not be converted to int'
+    diagnostic = one(doc('<Repeat num_cycles="three"><open_pump/></Repeat>'))
+    assert where(diagnostic) == ("E309", 3, 9)  # the attribute, not the element
+    assert diagnostic.message == ('The port with name "num_cycles" and value "three" can not be '
+                                  "converted to int")
     xml = document('<move distance="abc"/>', {"move": "Action"},
                    ports={"move": '<input_port name="distance" type="double"/>'})
     assert "can not be converted to double" in one_error(xml, leaves={"move": "Action"})[1]
@@ -216,7 +245,9 @@ def test_subtree_errors() -> None:
     auto = xml.replace('<SubTree ID="T"/>', '<SubTree ID="T" _autoremap="true"/>')
     load_tree(auto, world())
     call_tree = doc("<T/>", '<BehaviorTree ID="T"><open_pump/></BehaviorTree>')
-    assert 'call it with <SubTree ID="T"/>' in one_error(call_tree)[1]
+    diagnostic = one(call_tree)
+    assert where(diagnostic) == ("E304", 3, 1)
+    assert diagnostic.hint == 'call it with <SubTree ID="T"/>'
 
 
 def test_explicit_tag_under_reactive_sequence_is_rejected() -> None:
@@ -269,11 +300,36 @@ def test_subtree_numeric_literal_is_typed_like_btcpp() -> None:
 
 def test_all_errors_are_collected() -> None:
     xml = doc('<Sequence>\n<Repeat><open_pump/></Repeat>\n<Inverter/>\n<fly/>\n</Sequence>')
-    messages = errors_of(xml)
-    assert [m.line for m in messages] == [4, 5, 6]
+    assert [where(d) for d in errors_of(xml)] == [("E308", 4, 1), ("E306", 5, 1), ("E304", 6, 1)]
 
 
 def test_unreadable_file(tmp_path: Path) -> None:
     with pytest.raises(LoadError) as info:
         parse_file(tmp_path / "missing.xml")
     assert "cannot read file" in info.value.render()
+    assert info.value.diagnostics[0].code.code == "E001"
+
+
+# --------------------------------------------------------------------------- rendering
+
+
+def test_skillc_run_renders_load_errors_like_skillc_check(tmp_path: Path) -> None:
+    """`skillc run` prints `file:line:col: error[CODE]`, the source line, a caret and a hint."""
+    path = tmp_path / "bad.xml"
+    path.write_text(doc('<Sequence>\n  <Repeat num_cycles="three"><open_pump/></Repeat>\n'
+                        '  <move_to target="a" speed="3"/>\n</Sequence>'))
+    result = CliRunner().invoke(cli, ["run", str(path), "--world", "scripted"])
+    assert result.exit_code == 1
+    assert result.stderr.splitlines() == [
+        f'{path}:4:11: error[E309]: The port with name "num_cycles" and value "three" can not be '
+        "converted to int",
+        '      <Repeat num_cycles="three"><open_pump/></Repeat>',
+        "              ^^^^^^^^^^",
+        f"{path}:5:23: error[E307]: a port with name [speed] is found in the XML but not in the "
+        "model of 'move_to'",
+        '      <move_to target="a" speed="3"/>',
+        "                          ^^^^^",
+        "  hint: the ports of 'move_to': target",
+        "2 errors, 0 warnings",
+    ]
+

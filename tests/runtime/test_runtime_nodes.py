@@ -13,6 +13,10 @@ from dataclasses import dataclass
 
 import pytest
 from rt_support import btcpp_available, document, run_btcpp, run_ours
+from skillc.compiler.btcpp.nodes import SUPPORTED_NODES
+from skillc.runtime.loader import load_tree
+from skillc.runtime.nodes import BUILTINS, controls, decorators
+from skillc.runtime.worlds.scripted import ScriptedWorld
 
 A, C = "Action", "Condition"
 S, F, R, K, H = "SUCCESS", "FAILURE", "RUNNING", "SKIPPED", "HALTED"
@@ -214,3 +218,28 @@ def test_btcpp_agrees(case: Case) -> None:
     """BehaviorTree.CPP 4.10 gives the same trace (the expectations are BT.CPP's)."""
     actual = run_btcpp(_xml(case), case.leaves, case.outcomes, len(case.expected))
     assert actual == case.expected
+
+
+def test_every_supported_builtin_is_one_class_bound_to_its_table_row() -> None:
+    """The registry covers the table's supported nodes; each class's ports are the table's."""
+    assert list(BUILTINS) == list(SUPPORTED_NODES)
+    for node_id, builtin in BUILTINS.items():
+        assert builtin.spec is SUPPORTED_NODES[node_id]
+        assert builtin.node_class.provided_ports() == builtin.spec.ports
+    assert BUILTINS["AsyncSequence"].node_class is controls.Sequence
+    assert BUILTINS["AsyncFallback"].node_class is controls.Fallback
+    assert decorators.Timeout.ID == "Timeout"
+
+
+@pytest.mark.parametrize(("tag", "cls", "asynch"), [
+    ("Sequence", controls.Sequence, False), ("AsyncSequence", controls.Sequence, True),
+    ("Fallback", controls.Fallback, False), ("AsyncFallback", controls.Fallback, True),
+])
+def test_async_controls_are_their_sync_class_with_asynch(
+    tag: str, cls: type[controls.Sequence], asynch: bool,
+) -> None:
+    """AsyncSequence is ``Sequence(asynch=True)``, as BT.CPP's ``SequenceNode(name, true)``."""
+    xml = document(f"<{tag}><a/></{tag}>", {"a": A})
+    root = load_tree(xml, ScriptedWorld({"a": A}, {})).root
+    assert type(root) is cls
+    assert root.asynch is asynch  # type: ignore[attr-defined]

@@ -1,9 +1,9 @@
 """The ``metaworld:<task>`` world: leaves driven directly, without the compiler.
 
-The example tasks of ``examples/metaworld/`` run through the world's sequential
-reference driver (``run_plan`` over ``REFERENCE_PLANS``, the Python mirror of
-each task's statements); one test checks that the mirror matches the `.skill`
-files when the compiler's front end can load them.
+The example tasks of ``examples/metaworld/`` run through a sequential reference
+driver (``run_plan`` over ``REFERENCE_PLANS`` from ``tests/worlds/metaworld_mirror.py``,
+the Python mirror of each task's statements); one test checks that the mirror
+matches the `.skill` files when the compiler's front end can load them.
 """
 
 from __future__ import annotations
@@ -18,18 +18,14 @@ from skillc.runtime.status import Status
 from skillc.runtime.worlds.base import LeafSpec, WorldError
 from skillc.runtime.worlds.metaworld import (
     AXES,
-    REFERENCE_PLANS,
     TARGETS,
     TASKS,
-    Call,
-    If,
     MetaWorldWorld,
-    Not,
-    Prim,
     leaf_ports,
     resolve_inputs,
-    run_plan,
 )
+
+from tests.worlds.metaworld_mirror import REFERENCE_PLANS, Call, If, Not, Prim, run_plan
 
 pytest.importorskip("metaworld", reason="needs the simulation extra (metaworld, mujoco)")
 np = pytest.importorskip("numpy")

@@ -1,48 +1,56 @@
-"""Teaching by dialogue (NL2BT processing stage II and BT-Generation).
+"""Dialogue → IR: NL2BT processing stage II and BT-Generation.
 
 An utterance goes through the NLU (stage I, :mod:`skillc.compiler.frontends.nlu`),
 then :mod:`.stage2` (look the skill up: Learn / Call / Confirm Synonym /
 Completion / Answer / UNK), then :mod:`.generation` (NL2BT Algorithm 1 with a
-stack, producing IR skills with parameters), and every instruction runs at
-once in the world (:mod:`.execution`).  :mod:`.library` keeps what was
-taught as `.skill` source and BehaviorTree.CPP XML; :mod:`.session` ties the
-parts together and :mod:`.cli` is ``skillc teach``.  See ``docs/teaching.md``.
+stack, producing IR skills with parameters).  :mod:`.language` is the seam
+for a natural language and :mod:`.lang_en` its English data.  This package
+only translates; the teaching REPL, the sessions that run each instruction
+in a world and the library store are an application
+(:mod:`skillc.compiler.apps.teach`).  See ``docs/teaching.md``.
 """
 
 from __future__ import annotations
 
-from .execution import GOAL_SEATS, Executor, GoalResult, StepResult, call_symbols
 from .generation import BTGeneration, Frame, generalise
-from .language import Language, Replies, get_language
-from .library import SOURCE_NAME, XML_NAME, LibraryError, SaveReport, SkillLibrary
-from .session import TaskOutcome, TeachingSession, Turn, UtteranceParser
-from .stage2 import Act, Context, Decision, Instruction, PendingSynonym, bind, decide
+from .language import Language, Replies
+from .stage2 import (
+    Act,
+    Context,
+    Decision,
+    Instruction,
+    LibraryView,
+    PendingSynonym,
+    bind,
+    decide,
+)
+
+
+def get_language(code: str) -> Language:
+    """The language registered under ``code`` (raises KeyError listing the known ones)."""
+    # Imported here: the language data (and the NLU lexicon it reuses) loads only when asked
+    # for.  The language modules import .language, never this package: no cycle.
+    from .lang_en import ENGLISH
+
+    languages = {ENGLISH.code: ENGLISH}
+    try:
+        return languages[code]
+    except KeyError:
+        raise KeyError(f"no dialogue language {code!r}; known: {', '.join(languages)}") from None
+
 
 __all__ = [
-    "GOAL_SEATS",
-    "SOURCE_NAME",
-    "XML_NAME",
     "Act",
     "BTGeneration",
     "Context",
     "Decision",
-    "Executor",
     "Frame",
-    "GoalResult",
     "Instruction",
     "Language",
-    "LibraryError",
+    "LibraryView",
     "PendingSynonym",
     "Replies",
-    "SaveReport",
-    "SkillLibrary",
-    "StepResult",
-    "TaskOutcome",
-    "TeachingSession",
-    "Turn",
-    "UtteranceParser",
     "bind",
-    "call_symbols",
     "decide",
     "generalise",
     "get_language",

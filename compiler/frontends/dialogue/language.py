@@ -13,7 +13,8 @@ except three things, which a :class:`Language` holds:
 * the **reply templates** of NL2BT Table 1.
 
 Another language is another module like :mod:`.lang_en`, registered in
-:func:`get_language`.
+:func:`skillc.compiler.frontends.dialogue.get_language` (the package, which
+imports the language modules; this module imports none of them).
 """
 
 from __future__ import annotations
@@ -34,6 +35,8 @@ class Replies:
     confirm: str
     answer: str
     unknown: str
+    accepted: str = "{skill} means {candidate}."
+    """A synonym sure enough to take without asking (a calibrated probability above the band)."""
 
 
 @dataclass(frozen=True)
@@ -124,14 +127,3 @@ def ascii_identifier(phrase: str) -> str:
         return f"skill_{digest}"
     name = "_".join(words)
     return f"s_{name}" if name[0].isdigit() else name
-
-
-def get_language(code: str) -> Language:
-    """The language registered under ``code`` (raises KeyError listing the known ones)."""
-    from .lang_en import ENGLISH
-
-    languages = {ENGLISH.code: ENGLISH}
-    try:
-        return languages[code]
-    except KeyError:
-        raise KeyError(f"no dialogue language {code!r}; known: {', '.join(languages)}") from None

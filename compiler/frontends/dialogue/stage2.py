@@ -9,7 +9,11 @@ looks the skill up and gives the final intent of NL2BT Fig. 8:
   skill of the library, with the slot values bound to its parameters;
 * **Learn Skill** — a skill the library does not have: start teaching it;
 * **Confirm Synonym** — an unknown skill name that the synonym module finds
-  close to a library skill: ask before reusing it;
+  close to a library skill: ask before reusing it.  Only candidates with the
+  instruction's slot signature are scored (a part-specific task is never
+  offered a generic skill); a calibrated module (one with ``certain``) whose
+  probability is above its asking band is taken without asking (a CALL with
+  the alias);
 * **Completion** — the teacher says the skill being taught is complete;
 * **Answer** — yes or no (to a Confirm Synonym question);
 * **UNK** — anything else.
@@ -34,24 +38,16 @@ from __future__ import annotations
 
 import enum
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Protocol
 
 from ... import ir
+from ...keywords import KEYWORDS
+from ...typecheck import Scope
 from .language import Language
-from .library import SkillLibrary
 
 SLOT_ORDER = ("object", "destination", "direction")
 """The argument slots, in the order a generic skill takes them as parameters."""
-
-KEYWORDS = frozenset(
-    """
-    import requires skip when do check sequence memory fallback reactive parallel if else while
-    until max retry repeat timeout invert force keep running set succeed fail not and or true
-    false skill task primitive alias enum object location condition action success failure
-    """.split()
-)
-"""Words of the skill language that cannot name a skill."""
 
 
 class ParseLike(Protocol):
@@ -73,6 +69,35 @@ class SynonymMatcher(Protocol):
     def scores(self, text: str, span: str, candidates: Iterable[str]) -> dict[str, float]: ...
 
     def match(self, text: str, span: str, candidates: Iterable[str]) -> str | None: ...
+
+
+class LibraryView(Protocol):
+    """What stage II reads from the library of taught skills.
+
+    The teaching application's store (``skillc.compiler.apps.teach.library.SkillLibrary``)
+    implements it; stage II only reads, so it depends on this view, not on the store.
+    """
+
+    @property
+    def scope(self) -> Scope:
+        """The checked scope of the library (leaves, symbols, enums, skills)."""
+        ...
+
+    def definition(self, name: str) -> ir.Primitive | ir.Skill | None:
+        """The primitive or skill called ``name`` (an alias resolved), else None."""
+        ...
+
+    def names(self) -> set[str]:
+        """Every name the library defines."""
+        ...
+
+    def taught(self) -> list[ir.Skill]:
+        """The skills taught so far, in order."""
+        ...
+
+    def aliases(self) -> list[ir.Alias]:
+        """The aliases taught so far, in order."""
+        ...
 
 
 class Act(enum.Enum):
@@ -337,7 +362,7 @@ class Context:
     """What stage II needs besides the parse."""
 
     lang: Language
-    library: SkillLibrary
+    library: LibraryView
     teaching: Sequence[str] = ()
     """Names of the skills being taught, outermost first."""
     pending: PendingSynonym | None = None
@@ -345,7 +370,7 @@ class Context:
     """The synonym module; None switches synonym detection off."""
 
 
-def identifier(base: str, library: SkillLibrary) -> str:
+def identifier(base: str, library: LibraryView) -> str:
     """``base``, or ``base_skill`` when it is a keyword or names a leaf, symbol or enum."""
     scope = library.scope
     taken = {*scope.leaves, *scope.symbols, *scope.enums}
@@ -354,7 +379,7 @@ def identifier(base: str, library: SkillLibrary) -> str:
     return base
 
 
-def symbol_kinds(library: SkillLibrary) -> dict[str, str]:
+def symbol_kinds(library: LibraryView) -> dict[str, str]:
     """World symbol → ``object``/``location``."""
     return {name: decl.kind for name, decl in library.scope.symbols.items()}
 
@@ -411,6 +436,13 @@ def _instruction(instr: Instruction, ctx: Context) -> Decision:
         )
     if ctx.synonyms is not None:
         found = _synonym(instr, ctx, kinds, learn_name, learn_args)
+        if found is not None and _certain(ctx.synonyms, found):
+            # a calibrated model above its asking band: take it without asking
+            taken = _answer(found, True, ctx)
+            note = replies.accepted.format(skill=instr.span or instr.phrase,
+                                           candidate=found.candidate_phrase)
+            running = replies.call.format(skill=found.candidate_phrase)
+            return replace(taken, reply=f"{note} {running}")
         if found is not None:
             reply = replies.confirm.format(
                 skill=instr.span or instr.phrase, candidate=found.candidate_phrase
@@ -484,6 +516,10 @@ def _synonym(
         if instr.specific and not defn.params and name.endswith(f"_{instr.args[0][1]}"):
             options[phrase] = (defn.name, ir.Call(defn.name))
             continue
+        if not learn_args and instr.args:
+            # slot signatures differ: this instruction teaches a part-specific task (no
+            # parameters), the candidate is a generic skill or primitive taking the slots
+            continue
         call = bind(defn, instr.args, kinds)
         if call is not None:
             options[phrase] = (defn.name, call)
@@ -502,6 +538,16 @@ def _synonym(
     if alias in library.names():
         return None
     return PendingSynonym(instr, target, chosen, alias, call, learn_name, learn_args)
+
+
+def _certain(model: SynonymMatcher, found: PendingSynonym) -> bool:
+    """Whether a calibrated model (one with a ``certain`` method) is sure of the match."""
+    certain = getattr(model, "certain", None)
+    if certain is None:
+        return False
+    instr = found.instruction
+    score = model.scores(instr.text, instr.span, [found.candidate_phrase])
+    return bool(certain(score.get(found.candidate_phrase, 0.0)))
 
 
 def _candidates(ctx: Context, instr: Instruction) -> list[tuple[str, str]]:

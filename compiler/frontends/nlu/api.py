@@ -1,6 +1,9 @@
-"""The public, stable interface of the natural-language front end (NL2BT stage I).
+"""The public, stable types of the natural-language front end (NL2BT stage I).
 
-Everything here imports without torch; the heavy parts load on first use.
+The parse result, the parser and synonym-model protocols, the errors, and
+the check for the ``nlu`` extra.  Nothing here imports numpy or torch, and nothing here
+imports another module of the package: the implementations (``inference``,
+``synonyms``, ``model``) import this module, and :mod:`.loading` loads them.
 
 >>> from skillc.compiler.frontends.nlu import load_parser          # doctest: +SKIP
 >>> parser = load_parser()          # ~/.skillc/nlu-model if trained, else the shipped model
@@ -16,7 +19,6 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, Literal, Protocol
 
 Intent = Literal["instruction", "completion", "affirm", "deny", "unknown"]
@@ -35,7 +37,7 @@ class NluError(Exception):
 
 
 class NluUnavailable(NluError):
-    """torch or transformers (the `nlu` extra) is not installed."""
+    """A package of the `nlu` extra is not installed."""
 
     def __init__(self, missing: str) -> None:
         super().__init__(f"{INSTALL_HINT} ({missing} is missing)")
@@ -103,47 +105,15 @@ class SynonymModel(Protocol):
         ...
 
 
-def load_parser(
-    model_dir: Path | None = None, *, device: str = "cpu", language: str = "en"
-) -> Parser:
-    """Load the parser saved in `model_dir`.
-
-    Without `model_dir`: ``$SKILLC_HOME/nlu-model`` (:func:`default_model_dir`, what
-    `skillc nlu train` saves) when it holds a model, else the model shipped with
-    skillc for `language` (:func:`find_model_dir`).  Raises :class:`NluUnavailable`
-    without torch/transformers and :class:`NluError` when there is no model
-    ("run `skillc nlu train` first") or it cannot be loaded.
-    """
-    require_extra()
-    from .inference import JointBertParser
-
-    return JointBertParser.load(model_dir, device=device, language=language)
+#: What parsing and the synonym module need (numpy inference; no torch).
+INFERENCE_MODULES: tuple[str, ...] = ("numpy", "tokenizers", "safetensors")
+#: What `skillc nlu train` needs besides (peft too for the adapter form, checked when used).
+TRAINING_MODULES: tuple[str, ...] = ("torch", "transformers")
 
 
-def load_synonym_model(
-    *,
-    layer: int | None = None,
-    threshold: float | None = None,
-    calibration: Path | None = None,
-    language: str = "en",
-) -> SynonymModel:
-    """Load the synonym module on the language's PRETRAINED encoder (not the fine-tuned one).
-
-    `layer`/`threshold` default to the calibration file (`calibration`, else
-    :func:`default_synonyms_path` when it exists, else the calibration shipped with
-    skillc for `language`), else to NL2BT's layer 1 and 0.465.
-    """
-    require_extra()
-    from .synonyms import BertSynonymModel
-
-    return BertSynonymModel.load(
-        layer=layer, threshold=threshold, calibration=calibration, language=language
-    )
-
-
-def require_extra() -> None:
-    """Raise :class:`NluUnavailable` unless torch and transformers import."""
-    for module in ("torch", "transformers"):
+def require_extra(modules: Sequence[str] = INFERENCE_MODULES) -> None:
+    """Raise :class:`NluUnavailable` unless `modules` (default: what inference needs) import."""
+    for module in modules:
         try:
             __import__(module)
         except ImportError as err:

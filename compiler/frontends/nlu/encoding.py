@@ -28,7 +28,8 @@ class Word:
 
 
 def words_of(encoding: Any, index: int) -> list[Word]:
-    """The words of the `index`-th text of a batch encoding (fast tokenizer, with offsets)."""
+    """The words of the `index`-th text of a batch encoding with offsets (a
+    :class:`~.tokenizer.TokenBatch`, or transformers' ``BatchEncoding`` in training)."""
     word_ids = encoding.word_ids(index)
     offsets = encoding["offset_mapping"][index]
     words: list[Word] = []

@@ -1,29 +1,31 @@
-"""JointBERT (Chen et al., 2019): one encoder, an intent head on [CLS], a slot head per token.
+"""JointBERT (Chen et al., 2019) in torch, for training: one encoder, an intent head on [CLS],
+a slot head per token.
 
-Two forms on disk, told apart by ``kind`` in ``nlu.json``:
+Inference does not use this module: :mod:`.weights` reads the saved models into
+numpy and :mod:`.bert` runs them, without torch or transformers.  Two forms on
+disk, told apart by ``kind`` in ``nlu.json`` (see :mod:`.weights`):
 
 * ``full`` — every weight (``model.safetensors``, ~88 MB), the encoder's config
   and the tokenizer: what a full fine-tune saves;
 * ``lora`` — LoRA adapters (Hu et al., 2021) on the encoder's linear layers
   plus the few tensors trained outright (heads, LayerNorms), in fp16
-  (``adapter.safetensors``, under 1 MB).  The pretrained encoder, its config and
-  its tokenizer are read from the language's encoder package at load time
-  and the adapters are merged into it (W + B·A·alpha/r), so inference needs
-  neither peft nor the training code.
+  (``adapter.safetensors``, under 1 MB), merged into the pretrained encoder
+  of the language's encoder package when loaded (W + B·A·alpha/r).
 
-No pickles: safetensors and JSON only.  Needs torch and transformers (the
-``nlu`` extra); import it lazily.
+:func:`load` rebuilds the transformers model from such a directory (the
+reference the numpy inference is tested against).  No pickles: safetensors and
+JSON only.  Needs torch and transformers (the ``nlu`` extra); import it lazily.
 """
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import torch
 from torch import nn
 
@@ -33,18 +35,22 @@ os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
 from transformers import AutoTokenizer, BertConfig, BertModel
 from transformers.utils import logging as hf_logging
 
+from .bert import BertShape, JointBertArrays
 from .lora import LORA, LoraSpec
-from .paths import MODEL_FILE
+from .weights import (
+    ADAPTER_WEIGHTS,
+    BERT_CONFIG,
+    FORMAT,
+    FULL,
+    NLU_CONFIG,
+    WEIGHTS,
+    merge_adapter,
+    read_meta,
+    read_model,
+)
 
 hf_logging.set_verbosity_error()  # type: ignore[no-untyped-call]
 hf_logging.disable_progress_bar()  # type: ignore[no-untyped-call]
-
-WEIGHTS = "model.safetensors"
-ADAPTER_WEIGHTS = "adapter.safetensors"
-BERT_CONFIG = "bert_config.json"
-NLU_CONFIG = MODEL_FILE
-FORMAT = 1
-FULL = "full"
 
 
 class JointBert(nn.Module):
@@ -134,53 +140,30 @@ def adapter_state(model: JointBert) -> dict[str, torch.Tensor]:
     return {k: v.detach().to(torch.float16).contiguous() for k, v in state.items()}
 
 
-def merge_adapter(model: JointBert, state: dict[str, torch.Tensor], spec: LoraSpec) -> None:
-    """Merge a stored adapter into a plain JointBert on the pretrained encoder, in place."""
-    params = dict(model.named_parameters())
-    done: set[str] = set()
-    with torch.no_grad():
-        for key in sorted(state):
-            if key.endswith(".lora_A"):
-                layer = key[: -len(".lora_A")]
-                a, b = state[key].float(), state[f"{layer}.lora_B"].float()
-                weight = params.get(f"{layer}.weight")
-                if weight is None or weight.shape != (b.shape[0], a.shape[1]):
-                    raise ValueError(f"adapter layer {layer} does not fit the encoder")
-                weight.add_((b @ a) * spec.scaling)
-                done.update((key, f"{layer}.lora_B"))
-            elif not key.endswith(".lora_B"):
-                param = params.get(key)
-                if param is None or param.shape != state[key].shape:
-                    raise ValueError(f"adapter tensor {key} does not fit the model")
-                param.copy_(state[key].float())
-                done.add(key)
-    if set(state) - done:
-        raise ValueError(f"unused adapter tensors: {sorted(set(state) - done)[:3]}")
+class TorchForward:
+    """A torch JointBert as the parser's forward pass (:data:`.inference.Forward`): training
+    evaluates the model it is training with the same parser as inference."""
+
+    def __init__(self, model: JointBert) -> None:
+        self.model = model
+
+    def __call__(self, input_ids: np.ndarray, attention_mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        self.model.eval()
+        with torch.no_grad():
+            intent, slots = self.model(torch.from_numpy(input_ids), torch.from_numpy(attention_mask))
+        return intent.numpy(), slots.numpy()
 
 
-def file_sha256(path: Path) -> str:
-    """Hex SHA-256 of a file (the pretrained weights a LoRA model was trained on)."""
-    digest = hashlib.sha256()
-    with path.open("rb") as handle:
-        for block in iter(lambda: handle.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
-
-
-def encoder_fingerprint(encoder_dir: Path) -> dict[str, Any]:
-    """Size and SHA-256 of the pretrained weights (checked when a LoRA model loads)."""
-    weights = encoder_dir / WEIGHTS
-    return {"weights": WEIGHTS, "bytes": weights.stat().st_size, "sha256": file_sha256(weights)}
-
-
-def merged_copy(model: JointBert, state: dict[str, torch.Tensor], spec: LoraSpec) -> JointBert:
-    """A plain JointBert with the (fp16) adapter `state` merged into `model`'s frozen encoder
-    weights: the model :func:`load` rebuilds from disk."""
-    plain = JointBert(model.config, model.intent_head.out_features, model.slot_head.out_features)
-    base = {k.replace(".base_layer.", "."): v for k, v in model.state_dict().items() if "lora_" not in k}
-    plain.load_state_dict(base)
-    merge_adapter(plain, state, spec)
-    return plain.eval()
+def as_arrays(model: JointBert, adapter: dict[str, torch.Tensor] | None = None,
+              spec: LoraSpec | None = None) -> JointBertArrays:
+    """`model` for numpy inference, as :func:`.weights.load_joint` rebuilds it from what
+    :func:`save` writes: its plain weights, or, with the LoRA form's fp16 `adapter`, the
+    frozen encoder with the adapter merged."""
+    state = {k.replace(".base_layer.", "."): v.detach().float().numpy()
+             for k, v in model.state_dict().items() if "lora_" not in k and v.is_floating_point()}
+    if adapter is not None and spec is not None:
+        state = merge_adapter(state, {k: v.numpy() for k, v in adapter.items()}, spec)
+    return JointBertArrays(state, BertShape.from_config(model.config.to_dict()))
 
 
 def save(model: JointBert, tokenizer: Any, directory: Path, meta: dict[str, Any],
@@ -219,58 +202,19 @@ def save(model: JointBert, tokenizer: Any, directory: Path, meta: dict[str, Any]
     return [*written, directory / NLU_CONFIG]
 
 
-def read_meta(directory: Path) -> dict[str, Any]:
-    """``nlu.json`` of a model directory (format checked)."""
-    meta: dict[str, Any] = json.loads((directory / NLU_CONFIG).read_text(encoding="utf-8"))
-    if meta.get("format") != FORMAT:
-        raise ValueError(f"{directory}: unsupported model format {meta.get('format')!r}")
-    return meta
-
-
 def load(directory: Path, encoder_dir: Path | None = None) -> tuple[JointBert, Any, dict[str, Any]]:
-    """Model (eval mode), tokenizer and metadata saved by :func:`save`.
-
-    A LoRA model is merged into the pretrained encoder of its language
-    (`encoder_dir`, default: the language's ``encoder_dir()``), which must be the
-    one it was trained on (size and SHA-256 of the weights are checked).
+    """The transformers JointBert, its transformers tokenizer and the metadata of a model
+    directory: the same weights :func:`.weights.load_joint` reads for numpy inference, in
+    torch modules (the reference that inference is tested against).
     """
-    from safetensors.torch import load_file
-
     meta = read_meta(directory)
-    n_intents, n_slots = len(meta["intents"]), len(meta["slot_labels"])
-    if meta.get("kind", FULL) == FULL:
-        config = BertConfig.from_json_file(str(directory / BERT_CONFIG))
-        model = JointBert(config, n_intents, n_slots)
-        model.load_state_dict(load_file(str(directory / WEIGHTS)))
-        tokenizer = load_tokenizer(directory)
-    elif meta["kind"] == LORA:
-        from .language import get_language
-
-        base = encoder_dir or get_language(str(meta.get("language", "en"))).encoder_dir()
-        _check_encoder(base, meta.get("encoder", {}))
-        spec = LoraSpec.from_json(meta["adapter"])
-        model = JointBert.from_encoder(base, n_intents, n_slots)
-        merge_adapter(model, load_file(str(directory / ADAPTER_WEIGHTS)), spec)
-        tokenizer = load_tokenizer(base)
-    else:
-        raise ValueError(f"{directory}: unknown model kind {meta['kind']!r}")
-    model.eval()
-    return model, tokenizer, meta
-
-
-def _check_encoder(encoder_dir: Path, recorded: Any) -> None:
-    expected = recorded.get("fingerprint") if isinstance(recorded, dict) else None
-    if not expected:
-        return
-    weights = encoder_dir / str(expected.get("weights", WEIGHTS))
-    if not weights.is_file() or weights.stat().st_size != expected.get("bytes"):
-        raise ValueError(f"the pretrained encoder in {encoder_dir} is not the one the adapter "
-                         f"was trained on ({recorded.get('name', 'its package')}); "
-                         "`skillc nlu train` trains a model for the installed one")
-    if "sha256" in expected and file_sha256(weights) != expected["sha256"]:
-        raise ValueError(f"the pretrained encoder in {encoder_dir} differs from the one the "
-                         "adapter was trained on (SHA-256 of its weights); `skillc nlu train` "
-                         "trains a model for the installed one")
+    stored = read_model(directory, meta, encoder_dir)
+    model = JointBert(BertConfig.from_dict(stored.config), len(meta["intents"]), len(meta["slot_labels"]))
+    missing, unexpected = model.load_state_dict(
+        {k: torch.from_numpy(np.array(v)) for k, v in stored.state.items()}, strict=False)
+    if missing or [k for k in unexpected if not k.endswith("position_ids")]:
+        raise ValueError(f"{directory}: the weights do not fit the model ({(missing + unexpected)[:3]})")
+    return model.eval(), load_tokenizer(stored.tokenizer_dir), meta
 
 
 def trainable_names(model: nn.Module) -> Sequence[str]:

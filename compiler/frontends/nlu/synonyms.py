@@ -7,25 +7,26 @@ the embedding output, L the output of block L), and the two are compared by
 cosine similarity against a threshold.  NL2BT found the first layer best
 (threshold 0.465); `calibrate` picks the layer and threshold by F1 on labelled
 pairs and reports a mean-pooled-sentence baseline.
+
+The encoder runs in numpy (:mod:`.bert`): no torch, no transformers.
 """
 
 from __future__ import annotations
 
 import csv
 import json
-import os
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from itertools import pairwise
 from pathlib import Path
 from typing import Any
 
-import torch
+import numpy as np
+from numpy.typing import NDArray
 
+from .bert import Array, BertEncoder
 from .language import Language, get_language
 from .paths import default_synonyms_path, find_synonyms_path
-
-os.environ.setdefault("HF_HUB_OFFLINE", "1")
 
 #: NL2BT's choice (Fig. 6), used before any calibration.
 PAPER_LAYER = 1
@@ -47,9 +48,16 @@ def find_span(text: str, span: str) -> tuple[int, int]:
 class Encoded:
     """Hidden states of a batch: (layers+1, batch, tokens, hidden), masks and offsets."""
 
-    hidden: torch.Tensor
-    mask: torch.Tensor
+    hidden: Array
+    mask: NDArray[np.int64]
     offsets: list[list[tuple[int, int]]]
+
+
+def cosine(a: Array, b: Array, eps: float = 1e-8) -> Array:
+    """Cosine similarity along the last axis (``torch.nn.functional.cosine_similarity``)."""
+    norms = np.linalg.norm(a, axis=-1) * np.linalg.norm(b, axis=-1)
+    result: Array = np.sum(a * b, axis=-1) / np.maximum(norms, np.float32(eps))
+    return result
 
 
 class BertSynonymModel:
@@ -57,16 +65,16 @@ class BertSynonymModel:
 
     def __init__(
         self,
-        encoder: Any,
+        encoder: BertEncoder,
         tokenizer: Any,
         language: Language,
         layer: int = PAPER_LAYER,
         threshold: float = PAPER_THRESHOLD,
     ) -> None:
-        self.encoder = encoder.eval()
+        self.encoder = encoder
         self.tokenizer = tokenizer
         self.language = language
-        self.layers = int(encoder.config.num_hidden_layers)
+        self.layers = encoder.shape.layers
         if not 0 <= layer <= self.layers:
             raise ValueError(f"layer must be within 0..{self.layers}")
         self.layer = layer
@@ -86,17 +94,10 @@ class BertSynonymModel:
         The calibration is `calibration`, else ``$SKILLC_HOME/nlu-synonyms.json``, else the
         one shipped with skillc for the language (:func:`~.paths.find_synonyms_path`).
         """
-        from transformers import AutoTokenizer, BertModel
-        from transformers.utils import logging as hf_logging
+        from .weights import load_pretrained
 
-        hf_logging.set_verbosity_error()  # type: ignore[no-untyped-call]
-        hf_logging.disable_progress_bar()  # type: ignore[no-untyped-call]
         lang = get_language(language)
-        directory = lang.encoder_dir()
-        tokenizer = AutoTokenizer.from_pretrained(str(directory), local_files_only=True)
-        encoder = BertModel.from_pretrained(
-            str(directory), local_files_only=True, add_pooling_layer=False
-        )
+        encoder, tokenizer = load_pretrained(lang.encoder_dir())
         saved = read_calibration(calibration, language)
         return cls(
             encoder,
@@ -108,32 +109,33 @@ class BertSynonymModel:
 
     # -- encoding ---------------------------------------------------------------
 
-    @torch.no_grad()
     def encode(self, texts: Sequence[str]) -> Encoded:
         """All hidden states of `texts`."""
         enc = self.tokenizer(list(texts), padding=True, truncation=True, max_length=128,
-                             return_offsets_mapping=True, return_tensors="pt")
-        out = self.encoder(input_ids=enc["input_ids"], attention_mask=enc["attention_mask"],
-                           output_hidden_states=True)
-        offsets = [[(int(a), int(b)) for a, b in row] for row in enc["offset_mapping"].tolist()]
-        return Encoded(torch.stack(out.hidden_states), enc["attention_mask"], offsets)
+                             return_offsets_mapping=True)
+        mask = np.asarray(enc["attention_mask"], dtype=np.int64)
+        hidden = self.encoder.hidden_states(np.asarray(enc["input_ids"], dtype=np.int64), mask)
+        offsets = [[(int(a), int(b)) for a, b in row] for row in enc["offset_mapping"]]
+        return Encoded(np.stack(hidden), mask, offsets)
 
     @staticmethod
     def _token_indices(offsets: list[tuple[int, int]], start: int, end: int) -> list[int]:
         return [i for i, (a, b) in enumerate(offsets) if b > a and a < end and b > start]
 
-    def span_vectors(self, enc: Encoded, row: int, start: int, end: int) -> torch.Tensor:
+    def span_vectors(self, enc: Encoded, row: int, start: int, end: int) -> Array:
         """(layers+1, hidden): the mean of the span's sub-token vectors at every layer."""
         idx = self._token_indices(enc.offsets[row], start, end)
         if not idx:
             raise ValueError("the span covers no token (too long a sentence?)")
-        return enc.hidden[:, row, idx, :].mean(dim=1)
+        vectors: Array = enc.hidden[:, row, idx, :].mean(axis=1)
+        return vectors
 
     @staticmethod
-    def sentence_vector(enc: Encoded, row: int) -> torch.Tensor:
+    def sentence_vector(enc: Encoded, row: int) -> Array:
         """Mean-pooled last layer (how all-MiniLM-L6-v2 embeds sentences)."""
-        mask = enc.mask[row].bool()
-        return enc.hidden[-1, row, mask, :].mean(dim=0)
+        mask = enc.mask[row] > 0
+        vector: Array = enc.hidden[-1, row, mask, :].mean(axis=0)
+        return vector
 
     def _substituted(self, text: str, span: str, name: str) -> tuple[str, tuple[int, int]]:
         """t2: `text` with `span` replaced by the candidate's words, and where they are."""
@@ -160,9 +162,8 @@ class BertSynonymModel:
             for row in range(0, min(step, len(texts) - first), 2):
                 a = self.span_vectors(enc, row, *ranges[first + row])
                 b = self.span_vectors(enc, row + 1, *ranges[first + row + 1])
-                layers = torch.nn.functional.cosine_similarity(a, b, dim=-1).tolist()
-                sentence = float(torch.nn.functional.cosine_similarity(
-                    self.sentence_vector(enc, row), self.sentence_vector(enc, row + 1), dim=0))
+                layers = [float(x) for x in cosine(a, b)]
+                sentence = float(cosine(self.sentence_vector(enc, row), self.sentence_vector(enc, row + 1)))
                 rows.append([*layers, sentence])
         return rows
 
@@ -335,7 +336,8 @@ def calibrate(model: BertSynonymModel, pairs: Sequence[Pair]) -> Calibration:
 def read_calibration(path: Path | None = None, language: str = "en") -> dict[str, Any]:
     """The saved layer and threshold (``{}`` when there is none).
 
-    Without `path`: the user's calibration, else the one shipped with skillc.
+    Without `path`: the user's calibration, else the one shipped with skillc.  From a
+    logistic calibration (:mod:`.calibrated`): the cosine model's layer and threshold.
     """
     target = path or find_synonyms_path(language)
     if target is None:
@@ -343,6 +345,8 @@ def read_calibration(path: Path | None = None, language: str = "en") -> dict[str
     if not target.is_file():
         raise FileNotFoundError(f"no synonym calibration at {path}")
     data = json.loads(target.read_text(encoding="utf-8"))
+    if data.get("kind") == "logistic" and "cosine" in data:
+        data = data["cosine"]  # the cosine model's own choice (:mod:`.calibrated`)
     return {"layer": int(data["layer"]), "threshold": float(data["threshold"])}
 
 

@@ -18,7 +18,6 @@ from typing import Any
 
 import torch
 
-from . import model as jb
 from .api import INTENTS
 from .data import Dataset, Example, slot_labels
 from .encoding import IGNORE, MAX_LENGTH, align
@@ -26,6 +25,18 @@ from .inference import JointBertParser
 from .language import get_language
 from .lora import LoraSpec
 from .metrics import Report, evaluate
+from .model import (
+    JointBert,
+    TorchForward,
+    adapter_state,
+    add_lora,
+    as_arrays,
+    joint_loss,
+    load_tokenizer,
+)
+from .model import save as save_model
+from .tokenizer import load_tokenizer as load_inference_tokenizer
+from .weights import encoder_fingerprint
 
 
 @dataclass
@@ -128,24 +139,25 @@ def train(
     seed_everything(cfg.seed)
     torch.set_num_threads(cfg.threads or pick_threads())
     lang = get_language(language)
-    tokenizer = jb.load_tokenizer(lang.encoder_dir())
+    tokenizer = load_tokenizer(lang.encoder_dir())
     intents = list(INTENTS)
     labels = slot_labels()
     intent_ids = {n: i for i, n in enumerate(intents)}
     slot_ids = {n: i for i, n in enumerate(labels)}
+    label_maps = {"intents": intents, "slot_labels": labels, "max_length": cfg.max_length}
 
     if isinstance(encoder, BertConfig):
-        model = jb.JointBert(encoder, len(intents), len(labels))
+        model = JointBert(encoder, len(intents), len(labels))
         encoder_name = "random-init"
     else:
         encoder_dir = Path(encoder) if encoder is not None else lang.encoder_dir()
-        model = jb.JointBert.from_encoder(encoder_dir, len(intents), len(labels))
+        model = JointBert.from_encoder(encoder_dir, len(intents), len(labels))
         encoder_name = lang.encoder_name if encoder is None else encoder_dir.name
     encoder_info: dict[str, Any] = {"name": encoder_name}
     if cfg.adapter is not None:
         if not isinstance(encoder, BertConfig):
-            encoder_info["fingerprint"] = jb.encoder_fingerprint(encoder_dir)
-        jb.add_lora(model, cfg.adapter)
+            encoder_info["fingerprint"] = encoder_fingerprint(encoder_dir)
+        add_lora(model, cfg.adapter)
 
     if cfg.freeze_word_embeddings:
         model.bert.embeddings.word_embeddings.weight.requires_grad_(False)
@@ -183,7 +195,7 @@ def train(
                 break
             batch = _tensors(align(tokenizer, batch_examples, intent_ids, slot_ids, cfg.max_length))
             intent_logits, slot_logits = model(batch["input_ids"], batch["attention_mask"])
-            loss = jb.joint_loss(intent_logits, slot_logits, batch["intent"], batch["slots"], cfg.slot_weight)
+            loss = joint_loss(intent_logits, slot_logits, batch["intent"], batch["slots"], cfg.slot_weight)
             loss.backward()  # type: ignore[no-untyped-call]
             torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
             optimizer.step()
@@ -194,8 +206,7 @@ def train(
             bar.update(1)
             bar.set_postfix(epoch=epoch + 1, loss=f"{running:.3f}")
         model.eval()
-        parser = JointBertParser(model, tokenizer, {"intents": intents, "slot_labels": labels,
-                                                    "max_length": cfg.max_length})
+        parser = JointBertParser(TorchForward(model), tokenizer, label_maps)
         dev = evaluate(dataset.dev, parser.parse_many([e.text for e in dataset.dev]))
         score = dev.sentence_accuracy + dev.intent_accuracy + dev.slot_f1
         history.append({"epoch": epoch + 1, "loss": round(running, 4), **{
@@ -214,13 +225,11 @@ def train(
     seconds = time.perf_counter() - start
     if best_state is not None:
         model.load_state_dict(best_state)
-    adapter = None
-    if cfg.adapter is not None:  # from here on: the model as `load` rebuilds it (fp16 adapter merged)
-        adapter = jb.adapter_state(model)
-        model = jb.merged_copy(model, adapter, cfg.adapter)
     model.eval()
-    parser = JointBertParser(model, tokenizer, {"intents": intents, "slot_labels": labels,
-                                                "max_length": cfg.max_length})
+    # from here on: the model as inference loads it (numpy; the fp16 adapter merged)
+    adapter = adapter_state(model) if cfg.adapter is not None else None
+    parser = JointBertParser(as_arrays(model, adapter, cfg.adapter),
+                             load_inference_tokenizer(lang.encoder_dir()), label_maps)
     dev = evaluate(dataset.dev, parser.parse_many([e.text for e in dataset.dev]))
     test = evaluate(dataset.test, parser.parse_many([e.text for e in dataset.test])) if evaluate_test else None
     meta = {
@@ -240,7 +249,7 @@ def train(
         "history": history,
         "metrics": {"dev": dev.as_json(), **({"test": test.as_json()} if test else {})},
     }
-    jb.save(model, tokenizer, out_dir, meta, lora=cfg.adapter, adapter=adapter)
+    save_model(model, tokenizer, out_dir, meta, lora=cfg.adapter, adapter=adapter)
     return TrainResult(out_dir, seconds, dev, test, history)
 
 

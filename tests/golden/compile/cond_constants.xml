@@ -25,6 +25,7 @@
           <AlwaysFailure/>
         </Inverter>
         <SubTree ID="Always"/>
+        <AlwaysSuccess/>
       </WhileDoElse>
     </Sequence>
   </BehaviorTree>

@@ -1,26 +1,36 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <root BTCPP_format="4" main_tree_to_execute="climate">
   <BehaviorTree ID="climate">
-    <IfThenElse>
-      <hot/>
-      <fan/>
+    <Sequence>
       <IfThenElse>
-        <cold/>
-        <heater/>
+        <hot/>
+        <fan/>
         <IfThenElse>
-          <Sequence>
-            <Inverter>
-              <hot/>
-            </Inverter>
-            <Inverter>
-              <cold/>
-            </Inverter>
-          </Sequence>
-          <idle/>
-          <AlwaysFailure/>
+          <cold/>
+          <heater/>
+          <IfThenElse>
+            <Sequence>
+              <Inverter>
+                <hot/>
+              </Inverter>
+              <Inverter>
+                <cold/>
+              </Inverter>
+            </Sequence>
+            <idle/>
+          </IfThenElse>
         </IfThenElse>
       </IfThenElse>
-    </IfThenElse>
+      <IfThenElse>
+        <hot/>
+        <fan/>
+        <IfThenElse>
+          <cold/>
+          <heater/>
+          <AlwaysSuccess/>
+        </IfThenElse>
+      </IfThenElse>
+    </Sequence>
   </BehaviorTree>
   <TreeNodesModel>
     <Action ID="fan"/>

@@ -5,6 +5,11 @@
       <IfThenElse>
         <raining/>
         <take_umbrella/>
+        <AlwaysSuccess/>
+      </IfThenElse>
+      <IfThenElse>
+        <raining/>
+        <take_umbrella/>
       </IfThenElse>
       <IfThenElse>
         <raining/>

@@ -5,6 +5,11 @@
       <WhileDoElse>
         <dirty/>
         <scrub/>
+        <AlwaysSuccess/>
+      </WhileDoElse>
+      <WhileDoElse>
+        <dirty/>
+        <scrub/>
       </WhileDoElse>
       <WhileDoElse>
         <busy/>

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ...language import Language
-from . import generator
+from .generator import INTENT_WEIGHTS, decorate, sample
 from .skills import canonical_skill, humanize
 
 _QWERTY = ["qwertyuiop", "asdfghjkl", "zxcvbnm"]
@@ -48,9 +48,9 @@ LANGUAGE = Language(
     code="en",
     name="English",
     encoder_dir=encoder_dir,
-    sample=generator.sample,
-    decorate=generator.decorate,
-    intent_weights=generator.INTENT_WEIGHTS,
+    sample=sample,
+    decorate=decorate,
+    intent_weights=INTENT_WEIGHTS,
     separator=_separator,
     # BERT's basic tokenizer: runs of letters/digits, every punctuation mark alone.
     word_pattern=r"[^\W_]+|[^\w\s]|_",

@@ -19,7 +19,47 @@ import re
 from collections.abc import Callable
 
 from ...language import Segment
-from . import lexicon as lx
+from .lexicon import (
+    ADJECTIVES,
+    AFFIRM,
+    AFFIRM_TAILS,
+    AMOUNTS,
+    COMMON_WORDS,
+    COMPLETION,
+    COMPLETION_PREFIXES,
+    COMPLETION_SUFFIXES,
+    DENY,
+    DENY_TAILS,
+    DIRECTIONS,
+    EFFECTORS,
+    FILLER_PREFIXES,
+    INSTRUCTION_PREFIXES,
+    INSTRUCTION_SUFFIXES,
+    LOCATIONS,
+    MOVE_DIR_VERBS,
+    MOVE_TO_VERBS,
+    NEW_LOCATIONS,
+    NEW_OBJECTS,
+    NEW_SKILL_VERBS,
+    NUMBER_WORDS,
+    OBJECTS,
+    OTHER_PREFIXES,
+    OTHER_SUFFIXES,
+    PUMP_NOUNS,
+    PUMP_OFF_PHRASES,
+    PUMP_OFF_VERBS,
+    PUMP_ON_PHRASES,
+    PUMP_ON_VERBS,
+    PUMP_SPLIT_OFF,
+    PUMP_SPLIT_ON,
+    SIDE_DIRECTIONS,
+    SKILL_NOUNS,
+    TRANSFER_VERBS,
+    UNITS,
+    UNKNOWN,
+    UNKNOWN_DOMAIN_TEMPLATES,
+    UNKNOWN_NOISE,
+)
 
 R = random.Random
 
@@ -100,20 +140,20 @@ def _det(rng: R, article: float = 0.78) -> list[Segment]:
 
 
 def _known_object(rng: R) -> str:
-    return rng.choice(lx.OBJECTS[rng.choice(list(lx.OBJECTS))])
+    return rng.choice(OBJECTS[rng.choice(list(OBJECTS))])
 
 
 def _any_object(rng: R, new: float = 0.3) -> str:
-    return rng.choice(lx.NEW_OBJECTS) if rng.random() < new else _known_object(rng)
+    return rng.choice(NEW_OBJECTS) if rng.random() < new else _known_object(rng)
 
 
 def _location(rng: R, new: float = 0.2, objects: float = 0.2) -> str:
     r = rng.random()
     if r < new:
-        return rng.choice(lx.NEW_LOCATIONS)
+        return rng.choice(NEW_LOCATIONS)
     if r < new + objects:
         return _known_object(rng)
-    return rng.choice(lx.LOCATIONS[rng.choice(list(lx.LOCATIONS))])
+    return rng.choice(LOCATIONS[rng.choice(list(LOCATIONS))])
 
 
 def _destination_np(rng: R, **kw: float) -> list[Segment]:
@@ -125,9 +165,9 @@ def _object_np(rng: R, new: float = 0.3) -> list[Segment]:
 
 
 def _direction(rng: R) -> tuple[str, list[Segment]]:
-    key = rng.choice(list(lx.DIRECTIONS))
-    word = rng.choice(lx.DIRECTIONS[key])
-    if key in lx.SIDE_DIRECTIONS and rng.random() < 0.45:
+    key = rng.choice(list(DIRECTIONS))
+    word = rng.choice(DIRECTIONS[key])
+    if key in SIDE_DIRECTIONS and rng.random() < 0.45:
         lead = rng.choice(["to the", "to the", "towards the", "over to the", "to your"])
         return key, _o(lead) + _slot(word, "direction")
     if key == "forward" and rng.random() < 0.1:
@@ -140,18 +180,18 @@ def _direction(rng: R) -> tuple[str, list[Segment]]:
 def _amount(rng: R) -> str:
     r = rng.random()
     if r < 0.5:
-        return rng.choice(lx.AMOUNTS)
-    number = rng.choice(lx.NUMBER_WORDS) if rng.random() < 0.3 else str(
+        return rng.choice(AMOUNTS)
+    number = rng.choice(NUMBER_WORDS) if rng.random() < 0.3 else str(
         rng.choice([1, 2, 3, 4, 5, 10, 15, 20, 0.5, 1.5, 2.5, 25, 50, 100])
     )
-    unit = rng.choice(lx.UNITS)
+    unit = rng.choice(UNITS)
     if unit in ("cm", "mm") and rng.random() < 0.3:
         return f"{number}{unit}"
     return ("by " if rng.random() < 0.15 else "") + f"{number} {unit}"
 
 
 def _effector(rng: R) -> str:
-    return rng.choice(["the", "the", "your", "my"]) + " " + rng.choice(lx.EFFECTORS)
+    return rng.choice(["the", "the", "your", "my"]) + " " + rng.choice(EFFECTORS)
 
 
 def _nonce_verb(rng: R) -> str:
@@ -165,7 +205,7 @@ def _nonce_verb(rng: R) -> str:
 
 
 def _new_verb(rng: R) -> str:
-    return _nonce_verb(rng) if rng.random() < 0.12 else rng.choice(lx.NEW_SKILL_VERBS)
+    return _nonce_verb(rng) if rng.random() < 0.12 else rng.choice(NEW_SKILL_VERBS)
 
 
 def _skill(verb: str) -> list[Segment]:
@@ -177,7 +217,7 @@ def _skill(verb: str) -> list[Segment]:
 
 
 def _move_to(rng: R) -> list[Segment]:
-    verb, preps = rng.choice(lx.MOVE_TO_VERBS)
+    verb, preps = rng.choice(MOVE_TO_VERBS)
     prep = rng.choice(preps)
     dest = _destination_np(rng)
     parts = {"v": _skill(verb), "p": _o(prep), "d": dest, "e": _o(_effector(rng)),
@@ -197,7 +237,7 @@ def _move_to(rng: R) -> list[Segment]:
 
 
 def _move_dir(rng: R) -> list[Segment]:
-    verb = rng.choice(lx.MOVE_DIR_VERBS)
+    verb = rng.choice(MOVE_DIR_VERBS)
     _key, direction = _direction(rng)
     amount = _amount(rng)
     parts = {"v": _skill(verb), "dir": direction, "a": _o(amount), "e": _o(_effector(rng)),
@@ -219,16 +259,16 @@ def _move_dir(rng: R) -> list[Segment]:
 
 
 def _pump(rng: R, on: bool) -> list[Segment]:
-    noun = rng.choice(lx.PUMP_NOUNS)
+    noun = rng.choice(PUMP_NOUNS)
     det = rng.choice(["the ", "the ", "the ", "", "your ", "the ", "that "])
     r = rng.random()
     if r < 0.55:
-        verb = rng.choice(lx.PUMP_ON_VERBS if on else lx.PUMP_OFF_VERBS)
+        verb = rng.choice(PUMP_ON_VERBS if on else PUMP_OFF_VERBS)
         phrase = f"{verb} {det}{noun}"
     elif r < 0.82:
-        phrase = rng.choice(lx.PUMP_SPLIT_ON if on else lx.PUMP_SPLIT_OFF).format(f"{det}{noun}")
+        phrase = rng.choice(PUMP_SPLIT_ON if on else PUMP_SPLIT_OFF).format(f"{det}{noun}")
     else:
-        phrase = rng.choice(lx.PUMP_ON_PHRASES if on else lx.PUMP_OFF_PHRASES)
+        phrase = rng.choice(PUMP_ON_PHRASES if on else PUMP_OFF_PHRASES)
     parts = {"s": _skill(phrase), "e": _o(_effector(rng))}
     templates = ["{s}", "{s}", "{s}", "{s}", "{s} now", "{s} on {e}", "{s} to grab it",
                  "{s} to hold it", "{s} and wait"]
@@ -238,7 +278,7 @@ def _pump(rng: R, on: bool) -> list[Segment]:
 
 
 def _transfer(rng: R) -> list[Segment]:
-    verb, preps = rng.choice(lx.TRANSFER_VERBS)
+    verb, preps = rng.choice(TRANSFER_VERBS)
     prep = rng.choice(preps)
     obj = _object_np(rng, new=0.15)
     dest = _destination_np(rng, objects=0.05)
@@ -267,7 +307,7 @@ def _teach(rng: R) -> list[Segment]:
     obj = _object_np(rng, new=0.45)
     parts = {
         "v": _skill(verb), "o": obj, "d": _destination_np(rng, new=0.3),
-        "ving": _skill(inflect(verb, "ing")), "n": _skill(rng.choice(lx.SKILL_NOUNS)),
+        "ving": _skill(inflect(verb, "ing")), "n": _skill(rng.choice(SKILL_NOUNS)),
         "dir": _direction(rng)[1], "pron": _o(rng.choice(["it", "them", "this", "that"])),
     }
     frame = rng.random()
@@ -324,13 +364,13 @@ def _instruction(rng: R) -> list[Segment]:
 
 def _completion(rng: R) -> list[Segment]:
     if rng.random() < 0.62:
-        return _o(rng.choice(lx.COMPLETION))
+        return _o(rng.choice(COMPLETION))
     verb = _new_verb(rng) if rng.random() < 0.7 else rng.choice(
-        [v for v, _p in lx.TRANSFER_VERBS if v != "pick up"]
+        [v for v, _p in TRANSFER_VERBS if v != "pick up"]
     )
     parts = {
         "v": _skill(verb), "o": _object_np(rng, new=0.4), "ving": _skill(inflect(verb, "ing")),
-        "vpp": _skill(inflect(verb, "pp")), "n": _skill(rng.choice(lx.SKILL_NOUNS)),
+        "vpp": _skill(inflect(verb, "pp")), "n": _skill(rng.choice(SKILL_NOUNS)),
     }
     return fill(rng.choice([
         "that's how you {v} {o}", "that is how you {v} {o}", "and that's how you {v} {o}",
@@ -349,10 +389,10 @@ def _completion(rng: R) -> list[Segment]:
 def _affirm(rng: R) -> list[Segment]:
     r = rng.random()
     if r < 0.7:
-        return _o(rng.choice(lx.AFFIRM))
+        return _o(rng.choice(AFFIRM))
     if r < 0.9:
         return _o(rng.choice(["yes", "yeah", "yep", "sure", "ok", "right", "correct"])
-                  + rng.choice([",", "", ","])) + _o(rng.choice(lx.AFFIRM_TAILS))
+                  + rng.choice([",", "", ","])) + _o(rng.choice(AFFIRM_TAILS))
     word = rng.choice(["yes", "yeah", "yep", "ok", "sure"])
     return _o(", ".join([word] * rng.choice([2, 3])) if rng.random() < 0.5 else f"{word} {word}")
 
@@ -360,10 +400,10 @@ def _affirm(rng: R) -> list[Segment]:
 def _deny(rng: R) -> list[Segment]:
     r = rng.random()
     if r < 0.7:
-        return _o(rng.choice(lx.DENY))
+        return _o(rng.choice(DENY))
     if r < 0.9:
         return _o(rng.choice(["no", "nope", "nah", "no no", "wrong"]) + ",") + _o(
-            rng.choice(lx.DENY_TAILS)
+            rng.choice(DENY_TAILS)
         )
     word = rng.choice(["no", "nope", "nah"])
     return _o(", ".join([word] * rng.choice([2, 3])) if rng.random() < 0.5 else f"{word} {word}")
@@ -372,18 +412,18 @@ def _deny(rng: R) -> list[Segment]:
 def _unknown(rng: R) -> list[Segment]:
     r = rng.random()
     if r < 0.36:
-        return _o(rng.choice(lx.UNKNOWN))
+        return _o(rng.choice(UNKNOWN))
     if r < 0.49:
-        x = rng.choice([_known_object(rng), _location(rng, new=0.3), rng.choice(lx.PUMP_NOUNS)])
-        return _o(rng.choice(lx.UNKNOWN_DOMAIN_TEMPLATES).format(x=x, adj=rng.choice(lx.ADJECTIVES)))
+        x = rng.choice([_known_object(rng), _location(rng, new=0.3), rng.choice(PUMP_NOUNS)])
+        return _o(rng.choice(UNKNOWN_DOMAIN_TEMPLATES).format(x=x, adj=rng.choice(ADJECTIVES)))
     if r < 0.66:
-        return _o(" ".join(rng.choice(lx.COMMON_WORDS) for _ in range(rng.randint(1, 6))))
+        return _o(" ".join(rng.choice(COMMON_WORDS) for _ in range(rng.randint(1, 6))))
     if r < 0.88:  # keyboard mash, often a single "word"
         letters = "abcdefghijklmnopqrstuvwxyz"
         words = ["".join(rng.choice(letters) for _ in range(rng.randint(2, 8)))
                  for _ in range(rng.choice([1, 1, 1, 2, 3, 4]))]
         return _o(" ".join(words))
-    return _o(rng.choice(lx.UNKNOWN_NOISE))
+    return _o(rng.choice(UNKNOWN_NOISE))
 
 
 SAMPLERS: dict[str, Callable[[R], list[Segment]]] = {
@@ -429,16 +469,16 @@ def decorate(rng: R, segments: list[Segment], intent: str) -> list[Segment]:
     """Politeness, fillers, end punctuation and case, all outside every slot."""
     segments = list(segments)
     if intent == "instruction":
-        prefixes, suffixes, p_pre, p_suf = lx.INSTRUCTION_PREFIXES, lx.INSTRUCTION_SUFFIXES, 0.45, 0.2
+        prefixes, suffixes, p_pre, p_suf = INSTRUCTION_PREFIXES, INSTRUCTION_SUFFIXES, 0.45, 0.2
     elif intent == "completion":
-        prefixes, suffixes, p_pre, p_suf = lx.COMPLETION_PREFIXES, lx.COMPLETION_SUFFIXES, 0.3, 0.12
+        prefixes, suffixes, p_pre, p_suf = COMPLETION_PREFIXES, COMPLETION_SUFFIXES, 0.3, 0.12
     elif intent == "unknown":
-        prefixes, suffixes, p_pre, p_suf = lx.OTHER_PREFIXES, lx.OTHER_SUFFIXES, 0.1, 0.05
+        prefixes, suffixes, p_pre, p_suf = OTHER_PREFIXES, OTHER_SUFFIXES, 0.1, 0.05
     else:
-        prefixes, suffixes, p_pre, p_suf = lx.OTHER_PREFIXES, lx.OTHER_SUFFIXES, 0.2, 0.12
+        prefixes, suffixes, p_pre, p_suf = OTHER_PREFIXES, OTHER_SUFFIXES, 0.2, 0.12
     first = segments[0][0].lower() if segments else ""
     if intent == "instruction" and segments and segments[0][1] != "skill":
-        prefixes = lx.FILLER_PREFIXES  # no verb follows: "please, to the left"
+        prefixes = FILLER_PREFIXES  # no verb follows: "please, to the left"
     if rng.random() < p_pre and not first.startswith(("let", "i ", "i'", "would", "you")):
         prefix = rng.choice(prefixes)
         if prefix == "first of":

@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 from collections.abc import Mapping
 
-from . import lexicon as lx
+from .lexicon import MOVE_DIR_VERBS, MOVE_TO_VERBS, PUMP_NOUNS, TRANSFER_VERBS
 
 
 def humanize(name: str) -> str:
@@ -18,10 +18,10 @@ _ON = {"open", "on", "start", "activate", "enable", "engage", "up", "run", "suck
        "apply", "begin", "trigger", "use", "kick", "grab"}
 _OFF = {"close", "off", "stop", "deactivate", "disable", "disengage", "down", "cut", "release",
         "end", "let", "drop", "kill"}
-_PUMP = {w for noun in lx.PUMP_NOUNS for w in noun.split()} | {"suck", "sucking", "suction"}
-_MOVE_TO = {v.split()[0] for v, _p in lx.MOVE_TO_VERBS}
-_MOVE_DIR = {v.split()[0] for v in lx.MOVE_DIR_VERBS}
-_TRANSFER = {v.split()[0] for v, _p in lx.TRANSFER_VERBS} | {"hand"}
+_PUMP = {w for noun in PUMP_NOUNS for w in noun.split()} | {"suck", "sucking", "suction"}
+_MOVE_TO = {v.split()[0] for v, _p in MOVE_TO_VERBS}
+_MOVE_DIR = {v.split()[0] for v in MOVE_DIR_VERBS}
+_TRANSFER = {v.split()[0] for v, _p in TRANSFER_VERBS} | {"hand"}
 
 
 def canonical_skill(skill: str, slots: Mapping[str, str]) -> str | None:
