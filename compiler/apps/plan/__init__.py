@@ -1,0 +1,1 @@
+"""``skillc plan``: the Fast Learner front end (Decider, Critic, Learner) over a skill library."""
