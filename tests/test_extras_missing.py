@@ -73,10 +73,7 @@ NEEDS_AN_EXTRA = [
     (("nlu", "train"), "nlu", ()),
     (("teach", "--script", DIALOGUE, "--library", "lib"), "nlu", ()),
     (("teach", "--script", DIALOGUE, "--world", "scripted", "--library", "lib"), "nlu", ()),
-    pytest.param(("eval", EXAMPLES / "sweeps" / "learned.toml", "-o", "results.jsonl"), "eval",
-                 ("ray",), marks=pytest.mark.xfail(
-                     strict=False, reason="W2-EVAL: skillc eval prints a line before the "
-                     "missing-Ray error (call extras.require first)")),
+    (("eval", EXAMPLES / "sweeps" / "learned.toml", "-o", "results.jsonl"), "eval", ("ray",)),
 ]
 
 

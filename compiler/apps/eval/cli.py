@@ -86,6 +86,9 @@ def sweep_command(
     report_out: Path | None,
 ) -> None:
     """Run the episodes of SWEEP.toml that RESULTS.jsonl does not hold yet."""
+    from .. import extras
+
+    extras.require("eval", "eval", extras.EVAL_MODULES)  # before anything is printed or made
     from ..run import ProgramError
     from .episodes import Compiled, compile_program, plan_episodes
     from .results import ResultStore
