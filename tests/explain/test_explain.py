@@ -35,7 +35,21 @@ def _world_args(case: Path) -> list[str]:
     return ["--world", "assembly", *(a for o in options for a in ("--option", o))]
 
 
+def _stdlib_shown() -> list[str]:
+    """How the installed stdlib folder can appear in a frame (editable or not, in the repo or not)."""
+    import skillc.stdlib_skills
+
+    folder = Path(next(iter(skillc.stdlib_skills.__path__))).resolve()
+    shown = [str(folder)]
+    if folder.is_relative_to(ROOT):
+        shown.insert(0, str(folder.relative_to(ROOT)))
+    return shown
+
+
 def _explanation(stderr: str) -> str:
+    # the goldens name the stdlib as the repository's folder, wherever skillc is installed
+    for shown in _stdlib_shown():
+        stderr = stderr.replace(f"  at {shown}/", "  at stdlib_skills/")
     lines = stderr.splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith("why "))
     end = start + 1
@@ -79,7 +93,7 @@ def test_explanation(case: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
         where = ["--tree", rel]
     replay = CliRunner().invoke(explain_command, [str(trace), *where])
     assert replay.exit_code == 0, replay.output
-    assert replay.stdout == text
+    assert _explanation(replay.stdout) == text
 
 
 def _frames(text: str) -> list[str]:
@@ -101,7 +115,7 @@ def test_explain_btlog(name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatc
     assert compiled.exit_code == 0, compiled.output
     replay = CliRunner().invoke(explain_command, [str(log), "--map", str(smap)])
     assert replay.exit_code == 0, replay.output
-    assert _frames(replay.stdout) == _frames(_explanation(result.stderr))
+    assert _frames(_explanation(replay.stdout)) == _frames(_explanation(result.stderr))
 
 
 def test_explain_success_and_usage(tmp_path: Path) -> None:
