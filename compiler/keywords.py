@@ -34,6 +34,21 @@ _LARK_TOKEN = re.compile(
 """Comments, regexp literals and string literals of lark's grammar syntax (as lark lexes them)."""
 
 
+DECLARATION_KEYWORDS = (
+    "import",
+    "enum",
+    "object",
+    "location",
+    "condition",
+    "action",
+    "primitive",
+    "skill",
+    "task",
+    "alias",
+)
+"""The words that start a top-level declaration, in the order the reference lists them."""
+
+
 @functools.cache
 def grammar_text() -> str:
     """The text of ``grammar/skill.lark``, the one grammar of the language."""

@@ -16,24 +16,11 @@ from pathlib import Path
 from typing import Any
 
 from skillc.compiler.ir import BUILTIN_TYPES
-from skillc.compiler.keywords import KEYWORDS
+from skillc.compiler.keywords import DECLARATION_KEYWORDS, KEYWORDS
 
 OUTPUT = Path(__file__).resolve().parent / "syntaxes" / "skill.tmLanguage.json"
 
-DECLARATIONS = frozenset(
-    {
-        "import",
-        "enum",
-        "object",
-        "location",
-        "condition",
-        "action",
-        "primitive",
-        "skill",
-        "task",
-        "alias",
-    }
-)
+DECLARATIONS = frozenset(DECLARATION_KEYWORDS)
 """Keywords that start a top-level declaration."""
 OPERATORS = frozenset({"and", "or", "not"})
 CONSTANTS = frozenset({"true", "false"})

@@ -16,22 +16,10 @@ from lsprotocol import types as lsp
 
 from ... import ir
 from ...frontends.loader import stdlib_dir
-from ...keywords import KEYWORDS, statement_keywords
+from ...keywords import DECLARATION_KEYWORDS, KEYWORDS, statement_keywords
 from ...typecheck import Scope, accepts, signature
 from .index import Analysis, Token, tokenize
 
-DECLARATION_KEYWORDS = (
-    "import",
-    "enum",
-    "object",
-    "location",
-    "condition",
-    "action",
-    "primitive",
-    "skill",
-    "task",
-    "alias",
-)
 _DECLARES_PARAMS = {"condition", "action", "primitive", "skill", "task"}
 _BEFORE_CONDITION = {"check", "if", "while", "until", "requires", "not", "and", "or", "when"}
 _IMPORT = re.compile(r'^\s*import\s+"([^"]*)$')
