@@ -327,3 +327,21 @@ class Outcome:
     def render(self) -> str:
         """The diagnostics as text (empty when there are none)."""
         return self.sink.render()
+
+
+def decode_utf8(
+    data: bytes, shown: str, sink: DiagnosticSink, *, kind: str = "source", hint: str | None = None
+) -> str | None:
+    """``data`` as text without a leading BOM, or None after an E002 at the first bad byte."""
+    try:
+        return data.decode("utf-8").removeprefix("\ufeff")
+    except UnicodeDecodeError as err:
+        line = data.count(b"\n", 0, err.start) + 1
+        col = err.start - (data.rfind(b"\n", 0, err.start) + 1) + 1
+        sink.add(
+            E_ENCODING,
+            f"byte 0x{data[err.start]:02x} at offset {err.start} is not valid UTF-8",
+            Origin(shown, line, col, line, col + 1, kind=kind),
+            hint=hint,
+        )
+        return None

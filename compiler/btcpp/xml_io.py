@@ -29,6 +29,7 @@ from ..diagnostics import (
     E_XML_MALFORMED,
     DiagnosticSink,
     Origin,
+    decode_utf8,
 )
 
 MAX_XML_BYTES = 16 * 1024 * 1024
@@ -188,18 +189,9 @@ def decode(data: bytes, shown: str, sink: DiagnosticSink) -> str | None:
     declared = _ENCODING_DECL.match(data)
     encoding = declared.group(1).decode("ascii").lower() if declared else "utf-8"
     if encoding.replace("_", "-") in ("utf-8", "utf8"):
-        try:
-            return data.decode("utf-8").removeprefix("\ufeff")
-        except UnicodeDecodeError as err:
-            line = data.count(b"\n", 0, err.start) + 1
-            col = err.start - (data.rfind(b"\n", 0, err.start) + 1) + 1
-            sink.add(
-                E_ENCODING,
-                f"byte 0x{data[err.start]:02x} at offset {err.start} is not valid UTF-8",
-                _origin(shown, line, col, col + 1),
-                hint="tree files are UTF-8 XML; is this a binary file?",
-            )
-            return None
+        return decode_utf8(
+            data, shown, sink, kind="xml", hint="tree files are UTF-8 XML; is this a binary file?"
+        )
     try:
         return data.decode(encoding)
     except (LookupError, UnicodeDecodeError):

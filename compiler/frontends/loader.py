@@ -17,11 +17,11 @@ from pathlib import Path
 from .. import ir
 from .. import messages as msg
 from ..diagnostics import (
-    E_ENCODING,
     E_IMPORT_CYCLE,
     E_READ,
     E_TOO_LARGE,
     DiagnosticSink,
+    decode_utf8,
     suggest,
 )
 from .source import MAX_SOURCE_BYTES, parse_module
@@ -92,19 +92,7 @@ def decode_source(data: bytes, shown: str, sink: DiagnosticSink) -> str | None:
             ir.Origin(shown),
         )
         return None
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as err:
-        line = data.count(b"\n", 0, err.start) + 1
-        col = err.start - (data.rfind(b"\n", 0, err.start) + 1) + 1
-        sink.add(
-            E_ENCODING,
-            f"byte 0x{data[err.start]:02x} at offset {err.start} is not valid UTF-8",
-            ir.Origin(shown, line, col, line, col + 1),
-            hint="skill files are UTF-8 text; is this a binary file?",
-        )
-        return None
-    return text.removeprefix("\ufeff")
+    return decode_utf8(data, shown, sink, hint="skill files are UTF-8 text; is this a binary file?")
 
 
 def load_program(

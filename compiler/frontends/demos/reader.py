@@ -42,9 +42,9 @@ from ...diagnostics import (
     E_DEMO_ORDER,
     E_DEMO_RESERVED,
     E_DEMO_SHAPE,
-    E_ENCODING,
     E_READ,
     DiagnosticSink,
+    decode_utf8,
 )
 from ...typecheck import Scope
 from .calls import CallSyntaxError, parse_call
@@ -80,16 +80,8 @@ def read_demos(
     except OSError as err:
         sink.add(E_READ, f"cannot read `{shown}`: {err.strerror or err}", ir.Origin(shown))
         return None
-    try:
-        text = data.decode("utf-8").removeprefix("\ufeff")
-    except UnicodeDecodeError as err:
-        line = data.count(b"\n", 0, err.start) + 1
-        col = err.start - (data.rfind(b"\n", 0, err.start) + 1) + 1
-        sink.add(
-            E_ENCODING,
-            f"byte 0x{data[err.start]:02x} at offset {err.start} is not valid UTF-8",
-            ir.Origin(shown, line, col, line, col + 1, kind="demo"),
-        )
+    text = decode_utf8(data, shown, sink, kind="demo")
+    if text is None:
         return None
     return read_demos_text(text, shown, sink, imports, base_dir=path.parent)
 
